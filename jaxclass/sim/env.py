@@ -1,0 +1,96 @@
+"""The environment's public functions: `reset`, `step` (with auto-reset) and `transition`.
+
+One step (docs/api.md): action -> viewpoint -> first-order drone -> targets move and rebound ->
+classifier model for every target -> conflation into beliefs -> classified flags -> reward of
+eq. (5) -> features -> auto-reset where the episode ended.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass.sim.classifier import ClassifierNoise, classify, draw_noise
+from jaxclass.sim.conflation import conflate
+from jaxclass.sim.drone import move_drone, sanitize_action, viewpoint_displacement
+from jaxclass.sim.observation import observe
+from jaxclass.sim.params import EnvParams
+from jaxclass.sim.randomize import reset_state
+from jaxclass.sim.reward import reward as reward_fn
+from jaxclass.sim.state import EnvState, Observation
+from jaxclass.sim.targets import move_targets
+
+
+def reset(key: jax.Array, params: EnvParams = EnvParams()) -> tuple[Observation, EnvState]:
+    """Start a domain-randomised episode: returns (obs, state)."""
+    state = reset_state(key, params)
+    return observe(state, params), state
+
+
+def transition(
+    state: EnvState, action: jax.Array, noise: ClassifierNoise, params: EnvParams
+) -> tuple[EnvState, jax.Array, jax.Array, jax.Array, dict]:
+    """One deterministic step given the classifier's random draws; no auto-reset.
+
+    Returns (next_state, reward, terminated, truncated, info). Beliefs of classified targets
+    are frozen: the decision is final, so later readings neither change the label nor earn R_H.
+    """
+    a = sanitize_action(action)
+    d_body, dyaw = viewpoint_displacement(a, params)
+    drone_pos, drone_yaw, drone_vel = move_drone(state.drone_pos, state.drone_yaw, a, params)
+    pos, vel, heading = move_targets(
+        state.target_pos, state.target_vel, state.target_heading, state.target_static, state.active, params
+    )
+    probs, detected = classify(drone_pos, drone_yaw, pos, heading, state.target_class, state.active, noise, params)
+    fuse = state.active & ~state.classified
+    belief = jnp.where(fuse[:, None], conflate(state.belief, probs), state.belief)
+    classified = state.classified | (state.active & (jnp.max(belief, axis=-1) > params.b_max))
+    r = reward_fn(state.belief, belief, state.classified, classified, state.active, d_body, dyaw, params)
+    t = state.time_step + 1
+    terminated = jnp.all(classified | ~state.active)
+    truncated = (t >= params.max_steps) & ~terminated
+    next_state = state.replace(
+        drone_pos=drone_pos,
+        drone_yaw=drone_yaw,
+        drone_vel=drone_vel,
+        target_pos=pos,
+        target_vel=vel,
+        target_heading=heading,
+        belief=belief,
+        classified=classified,
+        measurement=probs,
+        time_step=t,
+        episode_return=state.episode_return + r,
+    )
+    n_cls = jnp.sum(classified & state.active)
+    wrong = classified & state.active & (jnp.argmax(belief, axis=-1) != state.target_class)
+    n_targets = jnp.sum(state.active)
+    info = {
+        "num_targets": n_targets.astype(jnp.int32),
+        "num_classified": n_cls.astype(jnp.int32),
+        "num_misclassified": jnp.sum(wrong).astype(jnp.int32),
+        "num_observed_unclassified": jnp.sum(detected & ~state.classified).astype(jnp.int32),
+        "time_s": t.astype(jnp.float32) * params.dt,
+        "episode_return": next_state.episode_return,
+        "episode_length": t,
+        "classified_fraction": n_cls / jnp.maximum(n_targets, 1),
+    }
+    return next_state, r, terminated, truncated, info
+
+
+def step(
+    key: jax.Array, state: EnvState, action: jax.Array, params: EnvParams = EnvParams()
+) -> tuple[Observation, EnvState, jax.Array, jax.Array, jax.Array, dict]:
+    """Advance one step of dt seconds, auto-resetting finished episodes.
+
+    Returns (obs, state, reward, terminated, truncated, info). When the episode ended, `state`
+    and `obs` are those of a fresh episode while `reward`, the flags and `info` describe the
+    finished one (`info["done"]`; the `episode_*` entries hold its totals).
+    """
+    k_noise, k_reset = jax.random.split(key)
+    next_state, r, terminated, truncated, info = transition(state, action, draw_noise(k_noise, params), params)
+    done = terminated | truncated
+    fresh = reset_state(k_reset, params)
+    state_out = jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), fresh, next_state)
+    info = dict(info, done=done)
+    return observe(state_out, params), state_out, r, terminated, truncated, info

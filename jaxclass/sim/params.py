@@ -1,0 +1,180 @@
+"""Static settings of the simulator: one frozen, hashable dataclass with the paper's defaults.
+
+`EnvParams` is passed to `reset`/`step` as a static argument, so every distinct value compiles
+once. Numbers quoted from the paper (§V-A, §V-B, §V-C) are marked; the others are choices that
+the paper leaves open, explained in `docs/observation_model.md` and `docs/api.md`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import jax
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvParams:
+    """Settings of one simulated perception environment (units: m, s, rad, px)."""
+
+    # --- episode -------------------------------------------------------------------------------
+    max_targets: int = 12  # padding size of every per-target array
+    min_targets: int = 1  # target count per episode ~ U{min_targets..max_targets}
+    num_classes: int = 2  # paper §V-B: red / blue
+    dt: float = 0.25  # s, tau_h (paper §V-B)
+    max_steps: int = 400  # 100 s at dt = 0.25 s (paper §V-B)
+    b_max: float = 0.95  # classification threshold on max(belief) (paper §V-B)
+
+    # --- reward weights, paper eq. (5) and §V-B ------------------------------------------------
+    w_J: float = 100.0  # all targets classified
+    w_l: float = 5.0  # per newly classified target
+    w_H: float = 1.0  # per unit of normalised-entropy decrease
+    w_t: float = 0.3  # time penalty per step
+    w_a: float = 0.01  # per m + rad of commanded displacement
+
+    # --- world ---------------------------------------------------------------------------------
+    arena_size: float = 50.0  # m, square arena [0, L] x [0, L] with walls
+    target_radius: float = 0.6  # m
+    target_height: float = 1.8  # m
+    target_speed_mean: float = 1.0  # m/s, per-axis speed is drawn around this ...
+    target_speed_std: float = 0.3  # m/s
+    target_speed_max: float = 1.5  # m/s, ... and clipped here (paper §V-B)
+    static_fraction: float = 0.2  # probability that a target is static (paper §V-C)
+    physics_substeps: int = 2  # collision substeps per dt (no tunnelling, see docs/api.md)
+    separation_iters: int = 1  # Jacobi passes that push overlapping targets apart
+
+    # --- drone ---------------------------------------------------------------------------------
+    v_max: float = 2.0  # m/s per horizontal axis (paper §V-B)
+    yaw_rate_max: float = math.radians(60.0)  # rad/s (paper §V-B)
+    drone_altitude: float = 4.0  # m, camera height above the ground
+    camera_pitch: float = math.radians(35.0)  # rad, downward tilt of the optical axis
+
+    # --- camera and black-box classifier model (paper §V-A) -----------------------------------
+    focal_px: float = 400.0  # px
+    image_width: int = 640  # px
+    image_height: int = 480  # px
+    near_m: float = 0.1  # m, points closer to the image plane are not projected
+    min_area_px: float = 2000.0  # px^2, smaller trapezoids are not detected (paper §VII-A: B_a)
+    area_ref_px: float = 40000.0  # px^2, area at which evidence saturates (~3 m frontal)
+    skew_gain: float = 1.0  # exp(-skew_gain * skew) on the evidence
+    p_max: float = 0.8  # true-class probability of a perfect view
+    outside_penalty: float = 0.1  # evidence factor when the trapezoid leaves the image
+    error_rate: float = 0.05  # probability that a detection points to a wrong class
+
+    # --- domain randomisation on reset (paper §V-C) -------------------------------------------
+    randomize_beliefs: bool = False  # random initial beliefs below b_max (for training)
+
+    # --- observation scaling -------------------------------------------------------------------
+    obs_pos_scale: float = 10.0  # m, relative positions are divided by this
+    obs_vel_scale: float = 2.0  # m/s, relative velocities are divided by this
+
+    def __post_init__(self) -> None:
+        _check_int(self, "max_targets", 1, 1000)
+        _check_int(self, "min_targets", 1, self.max_targets, hi_name="max_targets")
+        _check_int(self, "num_classes", 2, 10_000)
+        _check_int(self, "max_steps", 1, 10**9)
+        _check_int(self, "physics_substeps", 1, 64)
+        _check_int(self, "separation_iters", 0, 64)
+        _check_int(self, "image_width", 1, 100_000)
+        _check_int(self, "image_height", 1, 100_000)
+        for name in (
+            "dt",
+            "arena_size",
+            "target_radius",
+            "target_height",
+            "v_max",
+            "yaw_rate_max",
+            "drone_altitude",
+            "focal_px",
+            "near_m",
+            "area_ref_px",
+            "target_speed_max",
+            "obs_pos_scale",
+            "obs_vel_scale",
+        ):
+            _check_float(self, name, 0.0, math.inf, open_lo=True)
+        for name in ("w_J", "w_l", "w_H", "w_t", "w_a", "target_speed_mean", "target_speed_std",
+                     "min_area_px", "skew_gain"):
+            _check_float(self, name, 0.0, math.inf)
+        _check_float(self, "b_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True,
+                     lo_text="1/num_classes")
+        _check_float(self, "p_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True,
+                     lo_text="1/num_classes")
+        _check_float(self, "static_fraction", 0.0, 1.0)
+        _check_float(self, "error_rate", 0.0, 1.0)
+        _check_float(self, "outside_penalty", 0.0, 1.0)
+        _check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
+        if not isinstance(self.randomize_beliefs, bool):
+            raise ValueError(f"EnvParams.randomize_beliefs must be a bool, got {self.randomize_beliefs!r}")
+        cells = self.placement_cells_per_side**2
+        if self.max_targets > cells:
+            raise ValueError(
+                f"EnvParams.max_targets must be in [1, {cells}] for arena_size={self.arena_size} m "
+                f"and target_radius={self.target_radius} m (one target per placement cell), "
+                f"got {self.max_targets}"
+            )
+
+    # --- derived constants (plain Python, so they stay static under jit) ----------------------
+    @property
+    def placement_cell(self) -> float:
+        """Side of a reset placement cell (m): a target diameter plus a 0.3 m gap."""
+        return 2.0 * self.target_radius + 0.3
+
+    @property
+    def placement_cells_per_side(self) -> int:
+        return int(self.arena_size // self.placement_cell)
+
+    @property
+    def max_step_m(self) -> float:
+        """Largest commanded displacement per horizontal axis and step (m)."""
+        return self.v_max * self.dt
+
+    @property
+    def max_dyaw(self) -> float:
+        """Largest commanded yaw change per step (rad)."""
+        return self.yaw_rate_max * self.dt
+
+    @property
+    def obs_dim(self) -> int:
+        """Length of one target's feature vector (see `jaxclass.sim.observation`)."""
+        return 9
+
+    def replace(self, **changes) -> "EnvParams":
+        """A copy with some fields changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+
+def _check_int(p: EnvParams, name: str, lo: int, hi: int, hi_name: str | None = None) -> None:
+    v = getattr(p, name)
+    if isinstance(v, bool) or not isinstance(v, int):
+        raise ValueError(f"EnvParams.{name} must be an int, got {v!r}")
+    if not lo <= v <= hi:
+        hi_text = f"{hi_name}={hi}" if hi_name else str(hi)
+        raise ValueError(f"EnvParams.{name} must be in [{lo}, {hi_text}], got {v}")
+
+
+def _check_float(
+    p: EnvParams,
+    name: str,
+    lo: float,
+    hi: float,
+    open_lo: bool = False,
+    open_hi: bool = False,
+    lo_text: str | None = None,
+) -> None:
+    v = getattr(p, name)
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"EnvParams.{name} must be a number, got {v!r}")
+    ok = math.isfinite(v) and (v > lo if open_lo else v >= lo) and (v < hi if open_hi else v <= hi)
+    if not ok:
+        lb = "(" if open_lo else "["
+        rb = ")" if open_hi else "]"
+        raise ValueError(
+            f"EnvParams.{name} must be finite and in {lb}{lo_text or lo}, {hi}{rb}, got {v}"
+        )
+
+
+# EnvParams is a pytree with no leaves: its value lives in the tree structure, so `jax.jit`
+# treats it as static (one compilation per distinct EnvParams) and `jax.vmap(..., in_axes=None)`
+# passes it through, with no static_argnums at every call site.
+jax.tree_util.register_pytree_node(EnvParams, lambda p: ((), p), lambda p, _: p)

@@ -1,0 +1,108 @@
+"""Initial state of an episode with domain randomisation (paper §V-C).
+
+Randomised: target count ~ U{min_targets..max_targets}, drone pose, non-overlapping target poses,
+velocities, the static subset, classes, and (if `randomize_beliefs`) initial beliefs.
+
+Placement: the arena is cut into square cells at least one diameter + 0.3 m wide; each target
+takes a distinct random cell (close to a uniformly random subset, see `sample_positions`) and
+a random spot in it at least 0.15 m from the cell's border. Targets therefore never overlap each other or
+the walls, with no rejection loop.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass.sim.params import EnvParams
+from jaxclass.sim.state import EnvState
+
+_CELL_GAP = 0.15  # m, clearance of a target from its cell's border
+
+
+def _uniform_block(key: jax.Array, params: EnvParams) -> dict[str, jnp.ndarray]:
+    """All uniforms a reset needs, from one draw (one threefry call is much cheaper on the CPU
+    than ten small ones, and `step` computes a reset every step for auto-reset)."""
+    m = params.max_targets
+    sizes = {"count": 1, "drone": 3, "cells": m, "perm": m, "jitter": 2 * m, "static": m,
+             "speed": 2 * m, "sign": 2 * m, "heading": m, "cls": m}
+    u = jax.random.uniform(key, (sum(sizes.values()),))
+    out, start = {}, 0
+    for name, size in sizes.items():
+        out[name] = u[start:start + size]
+        start += size
+    return out
+
+
+def sample_positions(u_cells: jnp.ndarray, u_perm: jnp.ndarray, u_jitter: jnp.ndarray,
+                     params: EnvParams) -> jnp.ndarray:
+    """(max_targets, 2) non-overlapping target positions (m, world frame) from uniforms.
+
+    Distinct cells without a sort over all N cells: M draws in [0, N - M], sorted, plus their
+    rank are M distinct cells (the multiset <-> set bijection); a random permutation then
+    assigns them to slots so that no slot is biased toward a part of the arena.
+    """
+    m = params.max_targets
+    n_side = params.placement_cells_per_side
+    cell = params.arena_size / n_side
+    draws = jnp.floor(u_cells * (n_side * n_side - m + 1)).astype(jnp.int32)
+    idx = jnp.sort(draws) + jnp.arange(m)
+    idx = idx[jnp.argsort(u_perm)]
+    corner = jnp.stack([idx % n_side, idx // n_side], axis=-1).astype(jnp.float32) * cell
+    margin = params.target_radius + _CELL_GAP
+    return corner + margin + u_jitter.reshape(m, 2) * (cell - 2 * margin)
+
+
+def sample_velocities(u_speed: jnp.ndarray, u_sign: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
+    """(max_targets, 2) velocities: per-axis speed ~ N(mean, std) clipped to [0, max], random sign."""
+    z = jax.scipy.special.ndtri(jnp.clip(u_speed, 1e-7, 1.0 - 1e-7))
+    speed = jnp.clip(params.target_speed_mean + params.target_speed_std * z, 0.0, params.target_speed_max)
+    return (speed * jnp.where(u_sign < 0.5, -1.0, 1.0)).reshape(params.max_targets, 2)
+
+
+def sample_beliefs(key: jax.Array, params: EnvParams) -> jnp.ndarray:
+    """(max_targets, C) initial beliefs: uniform, or random with max(belief) < b_max."""
+    m, c = params.max_targets, params.num_classes
+    uniform = jnp.full((m, c), 1.0 / c)
+    if not params.randomize_beliefs:
+        return uniform
+    k_dir, k_mix = jax.random.split(key)
+    d = jax.random.dirichlet(k_dir, jnp.ones(c), (m,))
+    # max((1 - a) / C + a * d) <= (1 - a) / C + a < b_max for a below this bound:
+    a_max = 0.9 * (params.b_max - 1.0 / c) / (1.0 - 1.0 / c)
+    a = jax.random.uniform(k_mix, (m, 1), maxval=a_max)
+    return (1.0 - a) * uniform + a * d
+
+
+def reset_state(key: jax.Array, params: EnvParams) -> EnvState:
+    """A fresh, domain-randomised episode."""
+    m, c = params.max_targets, params.num_classes
+    k_u, k_belief = jax.random.split(key)
+    u = _uniform_block(k_u, params)
+    span = params.max_targets - params.min_targets + 1
+    n = params.min_targets + jnp.minimum(jnp.floor(u["count"][0] * span), span - 1).astype(jnp.int32)
+    active = jnp.arange(m) < n
+    drone_pos = u["drone"][:2] * params.arena_size
+    drone_yaw = (2.0 * u["drone"][2] - 1.0) * jnp.pi
+    pos = sample_positions(u["cells"], u["perm"], u["jitter"], params)
+    static = (u["static"] < params.static_fraction) | ~active
+    vel = jnp.where(static[:, None], 0.0, sample_velocities(u["speed"], u["sign"], params))
+    random_heading = (2.0 * u["heading"] - 1.0) * jnp.pi
+    heading = jnp.where(static, random_heading, jnp.arctan2(vel[:, 1], vel[:, 0]))
+    target_class = jnp.minimum(jnp.floor(u["cls"] * c), c - 1).astype(jnp.int32)
+    return EnvState(
+        drone_pos=drone_pos,
+        drone_yaw=drone_yaw,
+        drone_vel=jnp.zeros(2),
+        target_pos=pos,
+        target_vel=vel,
+        target_heading=heading,
+        target_static=static,
+        target_class=target_class,
+        active=active,
+        belief=sample_beliefs(k_belief, params),
+        classified=jnp.zeros(m, dtype=bool),
+        measurement=jnp.full((m, c), 1.0 / c),
+        time_step=jnp.zeros((), jnp.int32),
+        episode_return=jnp.zeros((), jnp.float32),
+    )

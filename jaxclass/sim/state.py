@@ -1,0 +1,34 @@
+"""Changing state of one episode, and the observation the policy sees (chex pytrees).
+
+Arrays are unbatched (one episode); batch with `jax.vmap`. `M = EnvParams.max_targets`,
+`C = EnvParams.num_classes`. Positions are in the world frame (m), angles in rad.
+Padded slots have `active == False` and take part in nothing.
+"""
+
+from __future__ import annotations
+
+import chex
+
+
+@chex.dataclass
+class EnvState:
+    drone_pos: chex.Array  # (2,) m, world frame, at the fixed altitude EnvParams.drone_altitude
+    drone_yaw: chex.Array  # () rad, in [-pi, pi)
+    drone_vel: chex.Array  # (2,) m/s, world frame, displacement of the last step / dt
+    target_pos: chex.Array  # (M, 2) m, centre of each cylinder's base
+    target_vel: chex.Array  # (M, 2) m/s
+    target_heading: chex.Array  # (M,) rad, direction the class marks face
+    target_static: chex.Array  # (M,) bool, static targets never move (fixed obstacles)
+    target_class: chex.Array  # (M,) int32 ground truth in [0, C)
+    active: chex.Array  # (M,) bool, real targets
+    belief: chex.Array  # (M, C) class beliefs, rows sum to 1
+    classified: chex.Array  # (M,) bool, sticky: max(belief) > b_max was reached
+    measurement: chex.Array  # (M, C) classifier output of the last step (uniform if unseen)
+    time_step: chex.Array  # () int32 steps since reset
+    episode_return: chex.Array  # () float32, undiscounted return so far
+
+
+@chex.dataclass
+class Observation:
+    features: chex.Array  # (M, EnvParams.obs_dim) per-target features, drone frame
+    mask: chex.Array  # (M,) bool, True for real targets

@@ -1,0 +1,39 @@
+"""Target motion over one policy step: constant velocity with elastic rebounds (paper §V-B).
+
+The step of dt seconds is split into `EnvParams.physics_substeps` substeps, each moving and then
+resolving collisions (`jaxclass.sim.collisions`). Targets face their direction of motion; a static
+target keeps the heading it was given at reset.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass.sim.collisions import physics_substep
+from jaxclass.sim.params import EnvParams
+
+
+def heading_of(vel: jnp.ndarray, previous: jnp.ndarray) -> jnp.ndarray:
+    """Direction of motion (rad); the previous heading where the target (nearly) stands still."""
+    speed2 = jnp.sum(vel**2, axis=-1)
+    return jnp.where(speed2 > 1e-8, jnp.arctan2(vel[..., 1], vel[..., 0]), previous)
+
+
+def move_targets(
+    pos: jnp.ndarray,
+    vel: jnp.ndarray,
+    heading: jnp.ndarray,
+    static: jnp.ndarray,
+    active: jnp.ndarray,
+    params: EnvParams,
+) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
+    """Advance all targets by dt: returns new positions (M, 2), velocities (M, 2), headings (M,)."""
+    sub_dt = params.dt / params.physics_substeps
+
+    def body(carry, _):
+        p, v = carry
+        return physics_substep(p, v, static, active, sub_dt, params), None
+
+    (pos, vel), _ = jax.lax.scan(body, (pos, vel), None, length=params.physics_substeps)
+    return pos, vel, heading_of(vel, heading)

@@ -1,0 +1,51 @@
+"""Shared helpers: hand-built states for worked cases."""
+
+from __future__ import annotations
+
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from jaxclass.sim import EnvParams, EnvState
+
+
+def make_state(params: EnvParams, drone_pos=(25.0, 25.0), drone_yaw=0.0, targets=(), belief=None,
+               classified=None) -> EnvState:
+    """State with targets given as dicts: pos (x, y), vel (vx, vy), heading, static, cls."""
+    m, c = params.max_targets, params.num_classes
+    pos = np.zeros((m, 2), np.float32)
+    pos[:] = -100.0  # parked far away: padding must take no part wherever it is
+    vel = np.zeros((m, 2), np.float32)
+    heading = np.zeros(m, np.float32)
+    static = np.ones(m, bool)
+    cls = np.zeros(m, np.int32)
+    active = np.zeros(m, bool)
+    for i, t in enumerate(targets):
+        pos[i] = t["pos"]
+        vel[i] = t.get("vel", (0.0, 0.0))
+        heading[i] = t.get("heading", float(np.arctan2(vel[i, 1], vel[i, 0])) if np.any(vel[i]) else 0.0)
+        static[i] = t.get("static", not np.any(vel[i]))
+        cls[i] = t.get("cls", 0)
+        active[i] = True
+    b = np.full((m, c), 1.0 / c, np.float32) if belief is None else np.asarray(belief, np.float32)
+    return EnvState(
+        drone_pos=jnp.asarray(drone_pos, jnp.float32),
+        drone_yaw=jnp.asarray(drone_yaw, jnp.float32),
+        drone_vel=jnp.zeros(2),
+        target_pos=jnp.asarray(pos),
+        target_vel=jnp.asarray(vel),
+        target_heading=jnp.asarray(heading),
+        target_static=jnp.asarray(static),
+        target_class=jnp.asarray(cls),
+        active=jnp.asarray(active),
+        belief=jnp.asarray(b),
+        classified=jnp.zeros(m, bool) if classified is None else jnp.asarray(classified),
+        measurement=jnp.full((m, c), 1.0 / c),
+        time_step=jnp.zeros((), jnp.int32),
+        episode_return=jnp.zeros((), jnp.float32),
+    )
+
+
+@pytest.fixture
+def build_state():
+    return make_state
