@@ -1,0 +1,66 @@
+"""Run whole episodes of a policy under `jit` + `vmap` and summarise them.
+
+One episode per environment: after its end an environment is frozen (no auto-reset), so every
+episode is counted once, with the statistics of its final step.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Callable
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass.sim import EnvParams, reset, transition
+from jaxclass.sim.classifier import draw_noise
+from jaxclass.sim.observation import observe
+
+Policy = Callable  # (key, obs, state, params) -> action (3,)
+
+
+@functools.partial(jax.jit, static_argnums=(1, 2, 3))
+def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes: int) -> dict:
+    """Final statistics (compiled once per policy, params and count) of `num_episodes` episodes, each an array of shape (num_episodes,).
+
+    Keys: num_targets, num_classified, num_misclassified, episode_length (steps),
+    episode_return, terminated, max_simultaneous (most unclassified targets observed in one step).
+    """
+
+    def one(k):
+        k_reset, k_run = jax.random.split(k)
+        obs, state = reset(k_reset, params)
+
+        def body(carry, k_step):
+            state, obs, done, stats = carry
+            k_act, k_noise = jax.random.split(k_step)
+            action = policy(k_act, obs, state, params)
+            nxt, r, term, trunc, info = transition(state, action, draw_noise(k_noise, params), params)
+            keep = lambda old, new: jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), old, new)
+            new_stats = {
+                "num_targets": info["num_targets"],
+                "num_classified": info["num_classified"],
+                "num_misclassified": info["num_misclassified"],
+                "episode_length": info["episode_length"],
+                "episode_return": info["episode_return"],
+                "terminated": term,
+                "max_simultaneous": jnp.maximum(stats["max_simultaneous"], info["num_observed_unclassified"]),
+            }
+            state = keep(state, nxt)
+            stats = keep(stats, new_stats)
+            return (state, observe(state, params), done | term | trunc, stats), None
+
+        stats0 = {
+            "num_targets": jnp.sum(state.active).astype(jnp.int32),
+            "num_classified": jnp.int32(0),
+            "num_misclassified": jnp.int32(0),
+            "episode_length": jnp.int32(0),
+            "episode_return": jnp.float32(0.0),
+            "terminated": jnp.bool_(False),
+            "max_simultaneous": jnp.int32(0),
+        }
+        carry = (state, obs, jnp.bool_(False), stats0)
+        (_, _, _, stats), _ = jax.lax.scan(body, carry, jax.random.split(k_run, params.max_steps))
+        return stats
+
+    return jax.vmap(one)(jax.random.split(key, num_episodes))

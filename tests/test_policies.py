@@ -1,0 +1,57 @@
+"""Non-learned policies and the episode runner."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from conftest import make_state
+from jaxclass.demo import main as demo_main
+from jaxclass.policies import handcrafted, random_policy
+from jaxclass.rollout import run_episodes
+from jaxclass.sim import EnvParams, step
+from jaxclass.sim.observation import observe
+
+P = EnvParams(max_targets=4, max_steps=120)
+
+
+def test_handcrafted_classifies_a_lone_static_target():
+    s = make_state(P, drone_pos=(5.0, 5.0), drone_yaw=2.0, targets=[{"pos": (30.0, 20.0), "heading": 1.0}])
+    jstep = jax.jit(step)
+    key = jax.random.PRNGKey(0)
+    for t in range(P.max_steps):
+        key, k_pol, k_step = jax.random.split(key, 3)
+        a = handcrafted(k_pol, observe(s, P), s, P)
+        assert np.all(np.abs(np.asarray(a)) <= 1.0)
+        _, s, _, term, trunc, info = jstep(k_step, s, a, P)
+        if bool(term):
+            break
+    assert bool(term) and int(info["num_misclassified"]) == 0
+    # it needs ~25 m of flight at <= 0.5 m per axis per step: not instantaneous
+    assert t > 20
+
+
+def test_run_episodes_statistics():
+    stats = run_episodes(jax.random.PRNGKey(1), handcrafted, P, 32)
+    rnd = run_episodes(jax.random.PRNGKey(1), random_policy, P, 32)
+    s = {k: np.asarray(v) for k, v in stats.items()}
+    np.testing.assert_array_equal(s["num_targets"], np.asarray(rnd["num_targets"]))  # same episodes
+    assert np.all(s["num_classified"] <= s["num_targets"])
+    assert np.all((s["episode_length"] >= 1) & (s["episode_length"] <= P.max_steps))
+    done = s["terminated"]
+    np.testing.assert_array_equal(s["num_classified"][done], s["num_targets"][done])
+    assert np.all(s["episode_length"][~done] == P.max_steps)
+    assert s["num_classified"].sum() > np.asarray(rnd["num_classified"]).sum()
+
+
+def test_demo_runs(capsys):
+    assert demo_main(["--episodes", "4", "--targets", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "handcrafted" in out and "random" in out
+
+
+def test_demo_rejects_bad_targets(capsys):
+    import pytest
+    with pytest.raises(SystemExit) as e:
+        demo_main(["--targets", "0"])
+    assert e.value.code == 2
+    assert "max_targets" in capsys.readouterr().err
