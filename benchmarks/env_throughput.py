@@ -1,0 +1,113 @@
+"""Environment steps per second: `jit(vmap(step))` against the vectorised NumPy peer, one run.
+
+    python benchmarks/env_throughput.py [--envs 1,64,1024,4096] [--targets 1,12,40] [--seconds 2]
+
+Random-action rollouts with auto-reset, full step (physics, occlusion, classifier, conflation,
+reward, observation). JAX runs `lax.scan` over a chunk of steps (compilation excluded); NumPy
+loops over `benchmarks/numpy_env.step`. Each side is timed for at least `--seconds` of wall time.
+Prints a table, writes `benchmarks/results/env_throughput-<backend>.json`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from benchmarks import machine, numpy_env  # noqa: E402
+from jaxclass.sim import EnvParams, reset, step  # noqa: E402
+
+
+def _jax_rollout(params: EnvParams, n_envs: int, chunk: int):
+    v_step = jax.vmap(step, in_axes=(0, 0, 0, None))
+
+    @jax.jit
+    def run(key, state):
+        def body(state, k):
+            ka, ks = jax.random.split(k)
+            a = jax.random.uniform(ka, (n_envs, 3), minval=-1.0, maxval=1.0)
+            obs, state, r, *_ = v_step(jax.random.split(ks, n_envs), state, a, params)
+            return state, r[0]
+
+        return jax.lax.scan(body, state, jax.random.split(key, chunk))
+
+    return run
+
+
+def time_jax(params: EnvParams, n_envs: int, seconds: float) -> float:
+    _, state = jax.jit(jax.vmap(reset, in_axes=(0, None)), static_argnums=1)(
+        jax.random.split(jax.random.PRNGKey(0), n_envs), params)
+    chunk = int(np.clip(200_000 // n_envs, 10, 1000))
+    run = _jax_rollout(params, n_envs, chunk)
+    key = jax.random.PRNGKey(1)
+    state, _ = jax.block_until_ready(run(key, state))  # compile + warm up
+    steps, t0 = 0, time.perf_counter()
+    while True:
+        key, k = jax.random.split(key)
+        state, _ = jax.block_until_ready(run(k, state))
+        steps += chunk * n_envs
+        if time.perf_counter() - t0 >= seconds:
+            return steps / (time.perf_counter() - t0)
+
+
+def time_numpy(params: EnvParams, n_envs: int, seconds: float) -> float:
+    rng = np.random.default_rng(0)
+    state = numpy_env.reset(rng, n_envs, params)
+    numpy_env.step(rng, state, rng.uniform(-1, 1, (n_envs, 3)), params)  # warm up
+    steps, t0 = 0, time.perf_counter()
+    while True:
+        _, state, *_ = numpy_env.step(rng, state, rng.uniform(-1, 1, (n_envs, 3)).astype(np.float32), params)
+        steps += n_envs
+        if time.perf_counter() - t0 >= seconds:
+            return steps / (time.perf_counter() - t0)
+
+
+def _ints(text: str) -> list[int]:
+    try:
+        vals = [int(v) for v in text.split(",") if v]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integers, got {text!r}")
+    if not vals or min(vals) < 1:
+        raise argparse.ArgumentTypeError(f"expected integers >= 1, got {text!r}")
+    return vals
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--envs", type=_ints, default=[1, 64, 1024, 4096])
+    ap.add_argument("--targets", type=_ints, default=[1, 12, 40])
+    ap.add_argument("--seconds", type=float, default=2.0, help="minimum timed wall time per cell and side")
+    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
+    args = ap.parse_args(argv)
+    info = machine.describe()
+    print(f"machine: {machine.headline(info)}")
+    print(f"{'targets':>7} {'envs':>6} {'jax steps/s':>14} {'numpy steps/s':>14} {'speed-up':>9}")
+    rows = []
+    for m in args.targets:
+        params = EnvParams(max_targets=m, min_targets=m)  # exactly m targets: the cost is known
+        for n in args.envs:
+            j = time_jax(params, n, args.seconds)
+            p = time_numpy(params, n, args.seconds)
+            rows.append({"targets": m, "num_envs": n, "jax_steps_per_s": j, "numpy_steps_per_s": p,
+                         "speedup": j / p})
+            print(f"{m:>7} {n:>6} {j:>14,.0f} {p:>14,.0f} {j / p:>8.1f}x", flush=True)
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / f"env_throughput-{info['jax_backend']}.json"
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps({"benchmark": "env_throughput", "date": time.strftime("%Y-%m-%d"),
+                               "machine": info, "seconds_per_cell": args.seconds, "rows": rows}, indent=2))
+    os.replace(tmp, path)
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
