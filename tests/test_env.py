@@ -191,3 +191,23 @@ def test_observation_features_by_hand():
     np.testing.assert_allclose(f[6:], [1.0, 1.0, 0.0], atol=1e-6)
     assert np.all(np.asarray(o.features[1:]) == 0) and o.mask.tolist() == [True] + [False] * (P.max_targets - 1)
     np.testing.assert_allclose(float(normalized_entropy(jnp.array([0.5, 0.5]))), 1.0)
+
+
+def test_state_types_are_stable_so_a_step_loop_traces_once():
+    """reset and step return identical dtypes and weak types: no retrace after the first step."""
+    def sig(tree):
+        return jax.tree_util.tree_map(lambda a: (a.shape, a.dtype, a.weak_type), tree)
+
+    for params in (P, P.replace(randomize_beliefs=True, num_classes=3)):
+        obs, s = reset(jax.random.PRNGKey(0), params)
+        obs2, s2, *_ = jstep(jax.random.PRNGKey(1), s, jnp.zeros(3), params)
+        assert sig(s) == sig(s2) and sig(obs) == sig(obs2)
+
+    @jax.jit
+    @chex.assert_max_traces(n=1)
+    def loop_step(key, state):
+        return step(key, state, jnp.zeros(3), P)[1]
+
+    _, s = reset(jax.random.PRNGKey(0), P)
+    for i in range(3):
+        s = loop_step(jax.random.PRNGKey(i), s)

@@ -63,7 +63,7 @@ def sample_velocities(u_speed: jnp.ndarray, u_sign: jnp.ndarray, params: EnvPara
 def sample_beliefs(key: jax.Array, params: EnvParams) -> jnp.ndarray:
     """(max_targets, C) initial beliefs: uniform, or random with max(belief) < b_max."""
     m, c = params.max_targets, params.num_classes
-    uniform = jnp.full((m, c), 1.0 / c)
+    uniform = jnp.full((m, c), 1.0 / c, dtype=jnp.float32)
     if not params.randomize_beliefs:
         return uniform
     k_dir, k_mix = jax.random.split(key)
@@ -93,7 +93,7 @@ def reset_state(key: jax.Array, params: EnvParams) -> EnvState:
     return EnvState(
         drone_pos=drone_pos,
         drone_yaw=drone_yaw,
-        drone_vel=jnp.zeros(2),
+        drone_vel=jnp.zeros(2, jnp.float32),
         target_pos=pos,
         target_vel=vel,
         target_heading=heading,
@@ -102,7 +102,7 @@ def reset_state(key: jax.Array, params: EnvParams) -> EnvState:
         active=active,
         belief=sample_beliefs(k_belief, params),
         classified=jnp.zeros(m, dtype=bool),
-        measurement=jnp.full((m, c), 1.0 / c),
+        measurement=jnp.full((m, c), 1.0 / c, dtype=jnp.float32),
         time_step=jnp.zeros((), jnp.int32),
         episode_return=jnp.zeros((), jnp.float32),
     )
