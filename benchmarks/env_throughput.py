@@ -3,8 +3,10 @@
     python benchmarks/env_throughput.py [--envs 1,64,1024,4096] [--targets 1,12,40] [--seconds 2]
 
 Random-action rollouts with auto-reset, full step (physics, occlusion, classifier, conflation,
-reward, observation). JAX runs `lax.scan` over a chunk of steps (compilation excluded); NumPy
-loops over `benchmarks/numpy_env.step`. Each side is timed for at least `--seconds` of wall time.
+reward, observation). JAX runs `lax.scan` over a chunk of steps (compilation excluded), once with
+`jax.vmap(step)` (resets every episode's candidate fresh state each step) and once with
+`step_batch` (resets only the finished ones, identical results); NumPy loops over
+`benchmarks/numpy_env.step`, which also resets only the finished episodes. Each side is timed for at least `--seconds` of wall time.
 Prints a table, writes `benchmarks/results/env_throughput-<backend>.json`.
 """
 
@@ -23,11 +25,15 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine, numpy_env  # noqa: E402
-from jaxclass.sim import EnvParams, reset, step  # noqa: E402
+from jaxclass.sim import EnvParams, reset, step, step_batch  # noqa: E402
 
 
-def _jax_rollout(params: EnvParams, n_envs: int, chunk: int):
-    v_step = jax.vmap(step, in_axes=(0, 0, 0, None))
+def _jax_rollout(params: EnvParams, n_envs: int, chunk: int, batched: bool):
+    if batched:
+        def v_step(keys, state, actions, params):
+            return step_batch(keys, state, actions, params)
+    else:
+        v_step = jax.vmap(step, in_axes=(0, 0, 0, None))
 
     @jax.jit
     def run(key, state):
@@ -42,11 +48,11 @@ def _jax_rollout(params: EnvParams, n_envs: int, chunk: int):
     return run
 
 
-def time_jax(params: EnvParams, n_envs: int, seconds: float) -> float:
+def time_jax(params: EnvParams, n_envs: int, seconds: float, batched: bool) -> float:
     _, state = jax.jit(jax.vmap(reset, in_axes=(0, None)), static_argnums=1)(
         jax.random.split(jax.random.PRNGKey(0), n_envs), params)
     chunk = int(np.clip(200_000 // n_envs, 10, 1000))
-    run = _jax_rollout(params, n_envs, chunk)
+    run = _jax_rollout(params, n_envs, chunk, batched)
     key = jax.random.PRNGKey(1)
     state, _ = jax.block_until_ready(run(key, state))  # compile + warm up
     steps, t0 = 0, time.perf_counter()
@@ -89,16 +95,19 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     info = machine.describe()
     print(f"machine: {machine.headline(info)}")
-    print(f"{'targets':>7} {'envs':>6} {'jax steps/s':>14} {'numpy steps/s':>14} {'speed-up':>9}")
+    print(f"{'targets':>7} {'envs':>6} {'vmap(step)/s':>14} {'step_batch/s':>14} {'numpy/s':>12}"
+          f" {'vmap/numpy':>10} {'batch/numpy':>11}")
     rows = []
     for m in args.targets:
         params = EnvParams(max_targets=m, min_targets=m)  # exactly m targets: the cost is known
         for n in args.envs:
-            j = time_jax(params, n, args.seconds)
+            j = time_jax(params, n, args.seconds, batched=False)
+            b = time_jax(params, n, args.seconds, batched=True)
             p = time_numpy(params, n, args.seconds)
-            rows.append({"targets": m, "num_envs": n, "jax_steps_per_s": j, "numpy_steps_per_s": p,
-                         "speedup": j / p})
-            print(f"{m:>7} {n:>6} {j:>14,.0f} {p:>14,.0f} {j / p:>8.1f}x", flush=True)
+            rows.append({"targets": m, "num_envs": n, "jax_vmap_step_steps_per_s": j,
+                         "jax_step_batch_steps_per_s": b, "numpy_steps_per_s": p,
+                         "speedup_vmap_step": j / p, "speedup_step_batch": b / p})
+            print(f"{m:>7} {n:>6} {j:>14,.0f} {b:>14,.0f} {p:>12,.0f} {j / p:>9.1f}x {b / p:>10.1f}x", flush=True)
     args.out.mkdir(parents=True, exist_ok=True)
     path = args.out / f"env_throughput-{info['jax_backend']}.json"
     tmp = path.with_suffix(".json.tmp")

@@ -27,9 +27,9 @@ def _pair_geometry(pos: jnp.ndarray) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndar
     """
     dx = pos[:, None, 0] - pos[None, :, 0]
     dy = pos[:, None, 1] - pos[None, :, 1]
-    dist = jnp.sqrt(dx * dx + dy * dy + 1e-12)
-    inv = 1.0 / dist
-    return dx * inv, dy * inv, dist
+    d2 = dx * dx + dy * dy + 1e-12
+    inv = jax.lax.rsqrt(d2)  # one rsqrt instead of a sqrt and a division
+    return dx * inv, dy * inv, d2 * inv
 
 
 def _pair_mask(active: jnp.ndarray) -> jnp.ndarray:
@@ -63,10 +63,13 @@ def rebound_pairs(
     depth = 2.0 * params.target_radius - dist
     contact = _pair_mask(active) & (depth > 0) & (v_rel_n < 0) & ~(static[:, None] & static[None, :])
     score = jnp.where(contact, depth, -jnp.inf)
-    # choice[i, j]: j is i's deepest approaching contact. Masks instead of argmax + gathers,
-    # which are slow under vmap on the CPU; exact ties in depth have probability zero.
-    choice = contact & (score >= jnp.max(score, axis=1, keepdims=True))
-    mutual = choice & choice.T & ~static[:, None]  # the partner may be static, I may not
+    # j is i's deepest approaching contact and i is j's. contact and score are symmetric
+    # (depth and v_rel_n are), so j's best is the column maximum = row maximum of j: masks and
+    # broadcasts instead of argmax, gathers or a transpose, all slow under vmap on the CPU.
+    # Exact ties in depth have probability zero.
+    best = jnp.max(score, axis=1)
+    # the partner may be static, I may not (a static target's velocity stays 0)
+    mutual = contact & (score >= best[:, None]) & (score >= best[None, :]) & ~static[:, None]
     # Equal masses: swap normal components (dv = -vn n). Against a static partner: reflect (-2 vn n).
     imp = jnp.where(mutual, jnp.where(static[None, :], 2.0, 1.0) * v_rel_n, 0.0)
     return vel - jnp.stack([jnp.sum(imp * nx, axis=1), jnp.sum(imp * ny, axis=1)], axis=-1)

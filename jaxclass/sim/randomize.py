@@ -4,7 +4,7 @@ Randomised: target count ~ U{min_targets..max_targets}, drone pose, non-overlapp
 velocities, the static subset, classes, and (if `randomize_beliefs`) initial beliefs.
 
 Placement: the arena is cut into square cells at least one diameter + 0.3 m wide; each target
-takes a distinct random cell (close to a uniformly random subset, see `sample_positions`) and
+takes a distinct random cell (see `sample_positions`) and
 a random spot in it at least 0.15 m from the cell's border. Targets therefore never overlap each other or
 the walls, with no rejection loop.
 """
@@ -24,7 +24,7 @@ def _uniform_block(key: jax.Array, params: EnvParams) -> dict[str, jnp.ndarray]:
     """All uniforms a reset needs, from one draw (one threefry call is much cheaper on the CPU
     than ten small ones, and `step` computes a reset every step for auto-reset)."""
     m = params.max_targets
-    sizes = {"count": 1, "drone": 3, "cells": m, "perm": m, "jitter": 2 * m, "static": m,
+    sizes = {"count": 1, "drone": 3, "cells": m, "jitter": 2 * m, "static": m,
              "speed": 2 * m, "sign": 2 * m, "heading": m, "cls": m}
     u = jax.random.uniform(key, (sum(sizes.values()),))
     out, start = {}, 0
@@ -34,30 +34,48 @@ def _uniform_block(key: jax.Array, params: EnvParams) -> dict[str, jnp.ndarray]:
     return out
 
 
-def sample_positions(u_cells: jnp.ndarray, u_perm: jnp.ndarray, u_jitter: jnp.ndarray,
-                     params: EnvParams) -> jnp.ndarray:
+def _ranks(x: jnp.ndarray) -> jnp.ndarray:
+    """Rank of each element (0 = smallest), ties broken by index: a permutation of 0..M-1.
+
+    Pairwise comparisons for small M (a sort is slow on the CPU under vmap), a sort otherwise.
+    """
+    m = x.shape[0]
+    if m > 64:
+        return jnp.argsort(jnp.argsort(x, stable=True), stable=True).astype(jnp.int32)
+    i = jnp.arange(m)
+    before = (x[None, :] < x[:, None]) | ((x[None, :] == x[:, None]) & (i[None, :] < i[:, None]))
+    return jnp.sum(before, axis=1).astype(jnp.int32)
+
+
+def sample_positions(u_cells: jnp.ndarray, u_jitter: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
     """(max_targets, 2) non-overlapping target positions (m, world frame) from uniforms.
 
-    Distinct cells without a sort over all N cells: M draws in [0, N - M], sorted, plus their
-    rank are M distinct cells (the multiset <-> set bijection); a random permutation then
-    assigns them to slots so that no slot is biased toward a part of the arena.
+    Distinct cells without a sort over all N cells: M iid draws d_i in [0, N - M] plus their
+    rank r_i are M distinct cells (the multiset <-> set bijection: sorted, d_(k) + k is strictly
+    increasing). The draws being iid, which slot gets which cell is a uniformly random
+    permutation, so no slot is biased toward a part of the arena.
     """
     m = params.max_targets
     n_side = params.placement_cells_per_side
     cell = params.arena_size / n_side
-    draws = jnp.floor(u_cells * (n_side * n_side - m + 1)).astype(jnp.int32)
-    idx = jnp.sort(draws) + jnp.arange(m)
-    idx = idx[jnp.argsort(u_perm)]
+    draws = jnp.minimum(jnp.floor(u_cells * (n_side * n_side - m + 1)), n_side * n_side - m).astype(jnp.int32)
+    idx = draws + _ranks(draws)
     corner = jnp.stack([idx % n_side, idx // n_side], axis=-1).astype(jnp.float32) * cell
     margin = params.target_radius + _CELL_GAP
     return corner + margin + u_jitter.reshape(m, 2) * (cell - 2 * margin)
 
 
 def sample_velocities(u_speed: jnp.ndarray, u_sign: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
-    """(max_targets, 2) velocities: per-axis speed ~ N(mean, std) clipped to [0, max], random sign."""
-    z = jax.scipy.special.ndtri(jnp.clip(u_speed, 1e-7, 1.0 - 1e-7))
+    """(max_targets, 2) velocities: per-axis speed ~ N(mean, std) clipped to [0, max], random sign.
+
+    Box-Muller: the pair (u_speed[2i], u_speed[2i+1]) gives target i's two independent normals.
+    """
+    u = u_speed.reshape(params.max_targets, 2)
+    radius = jnp.sqrt(-2.0 * jnp.log(jnp.maximum(u[:, 0], 1e-12)))
+    angle = 2.0 * jnp.pi * u[:, 1]
+    z = jnp.stack([radius * jnp.cos(angle), radius * jnp.sin(angle)], axis=-1)
     speed = jnp.clip(params.target_speed_mean + params.target_speed_std * z, 0.0, params.target_speed_max)
-    return (speed * jnp.where(u_sign < 0.5, -1.0, 1.0)).reshape(params.max_targets, 2)
+    return speed * jnp.where(u_sign.reshape(params.max_targets, 2) < 0.5, -1.0, 1.0)
 
 
 def sample_beliefs(key: jax.Array, params: EnvParams) -> jnp.ndarray:
@@ -84,7 +102,7 @@ def reset_state(key: jax.Array, params: EnvParams) -> EnvState:
     active = jnp.arange(m) < n
     drone_pos = u["drone"][:2] * params.arena_size
     drone_yaw = (2.0 * u["drone"][2] - 1.0) * jnp.pi
-    pos = sample_positions(u["cells"], u["perm"], u["jitter"], params)
+    pos = sample_positions(u["cells"], u["jitter"], params)
     static = (u["static"] < params.static_fraction) | ~active
     vel = jnp.where(static[:, None], 0.0, sample_velocities(u["speed"], u["sign"], params))
     random_heading = (2.0 * u["heading"] - 1.0) * jnp.pi
