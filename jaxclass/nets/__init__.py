@@ -1,0 +1,13 @@
+"""Policy networks as plain (init, apply) function pairs over parameter pytrees (paper §IV-B.2, §VI-A).
+
+`init, apply = jaxclass.nets.make(name, config=None)` with name in `NETWORKS`.
+"""
+
+from jaxclass.nets.attention_policy import AttentionConfig
+from jaxclass.nets.deepsets_policy import DeepSetsConfig
+from jaxclass.nets.lstm_policy import LSTMConfig
+from jaxclass.nets.registry import NETWORKS, default_config, make
+from jaxclass.nets.single_target_policy import SingleTargetConfig
+
+__all__ = ["AttentionConfig", "DeepSetsConfig", "LSTMConfig", "NETWORKS", "SingleTargetConfig", "default_config",
+           "make"]

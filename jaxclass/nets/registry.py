@@ -1,0 +1,38 @@
+"""`make(name, config=None) -> (init, apply)`: the networks by name."""
+
+from __future__ import annotations
+
+from jaxclass.nets.attention_policy import AttentionConfig, make_attention
+from jaxclass.nets.deepsets_policy import DeepSetsConfig, make_deepsets
+from jaxclass.nets.lstm_policy import LSTMConfig, make_lstm
+from jaxclass.nets.single_target_policy import SingleTargetConfig, make_single_target
+
+NETWORKS = {
+    "attention": (AttentionConfig, make_attention),
+    "deepsets": (DeepSetsConfig, make_deepsets),
+    "lstm": (LSTMConfig, make_lstm),
+    "single_target": (SingleTargetConfig, make_single_target),
+}
+
+
+def default_config(name: str):
+    return _lookup(name)[0]()
+
+
+def make(name: str, config=None):
+    """(init, apply) of network `name`; `config=None` is its documented default.
+
+    `params = init(key, obs_dim)`; `mean, log_std, value = apply(params, features, mask)` for
+    one observation (features (M, obs_dim), mask (M,)); batch with `jax.vmap`.
+    """
+    config_cls, factory = _lookup(name)
+    config = config_cls() if config is None else config
+    if not isinstance(config, config_cls):
+        raise TypeError(f"network {name!r} takes a {config_cls.__name__}, got {type(config).__name__}")
+    return factory(config)
+
+
+def _lookup(name: str):
+    if name not in NETWORKS:
+        raise ValueError(f"unknown network {name!r}; known: {', '.join(sorted(NETWORKS))}")
+    return NETWORKS[name]
