@@ -1,0 +1,135 @@
+"""Policy network speed: action latency, forward / forward+backward throughput, GFLOP/s vs a matmul.
+
+    python benchmarks/nets_throughput.py [--nets attention,deepsets,lstm,single_target] [--seconds 1]
+
+(a) latency of one jitted action (forward + Gaussian sample) for one observation of 30 targets,
+    median over repeated calls, dispatch included (what a control loop pays per step);
+(b) samples/s of the batched forward pass and of forward+backward (gradient of a scalar of all
+    outputs) for 12 targets at batch 256 and 4096, with the GFLOP/s achieved (FLOPs from XLA's
+    cost analysis of the compiled program) beside a 2048 x 2048 float32 matrix product measured in
+    the same run. Writes `benchmarks/results/nets_throughput-<backend>.json`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from benchmarks import machine  # noqa: E402
+from jaxclass import nets  # noqa: E402
+
+D_IN = 9
+
+
+def _flops(compiled) -> float:
+    cost = compiled.cost_analysis()
+    if isinstance(cost, (list, tuple)):
+        cost = cost[0]
+    return float(cost.get("flops", float("nan")))
+
+
+def _rate(fn, *args, seconds: float) -> float:
+    """Calls per second of an already compiled fn, timed for at least `seconds`."""
+    jax.block_until_ready(fn(*args))
+    n, t0 = 0, time.perf_counter()
+    while True:
+        jax.block_until_ready(fn(*args))
+        n += 1
+        if time.perf_counter() - t0 >= seconds:
+            return n / (time.perf_counter() - t0)
+
+
+def observations(key, batch, m):
+    f = jax.random.normal(key, (batch, m, D_IN))
+    mask = jnp.arange(m)[None, :] < jnp.maximum(1, (m * 3) // 4)
+    return f.at[..., 8].set(0.0), jnp.broadcast_to(mask, (batch, m))
+
+
+def latency_ms(apply, params, m: int, repeats: int = 300) -> float:
+    @jax.jit
+    def act(params, f, mask, key):
+        mean, log_std, _ = apply(params, f, mask)
+        return jnp.clip(mean + jnp.exp(log_std) * jax.random.normal(key, (3,)), -1.0, 1.0)
+
+    f, mask = observations(jax.random.PRNGKey(1), 1, m)
+    f, mask = f[0], mask[0]
+    key = jax.random.PRNGKey(2)
+    jax.block_until_ready(act(params, f, mask, key))
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        np.asarray(act(params, f, mask, key))  # the action back on the host, as a controller needs it
+        times.append(time.perf_counter() - t0)
+    return 1e3 * float(np.median(times))
+
+
+def throughput(apply, params, batch: int, m: int, seconds: float) -> dict:
+    f, mask = observations(jax.random.PRNGKey(3), batch, m)
+    fwd = jax.vmap(apply, in_axes=(None, 0, 0))
+
+    def loss(p, f, mask):  # inputs as arguments, not constants XLA would fold
+        mean, log_std, value = fwd(p, f, mask)
+        return jnp.sum(mean) + jnp.sum(log_std) + jnp.sum(value)
+
+    out = {}
+    for name, fn, args in (("forward", jax.jit(fwd), (params, f, mask)), ("forward_backward", jax.jit(jax.grad(loss)), (params, f, mask))):
+        compiled = fn.lower(*args).compile()
+        rate = _rate(compiled, *args, seconds=seconds)
+        out[name] = {"samples_per_s": rate * batch, "gflops": _flops(compiled) * rate / 1e9}
+    return out
+
+
+def matmul_gflops(seconds: float, n: int = 2048) -> float:
+    a = jax.random.normal(jax.random.PRNGKey(0), (n, n))
+    mm = jax.jit(lambda a: a @ a)
+    return _rate(mm, a, seconds=seconds) * 2 * n**3 / 1e9
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--nets", default=",".join(sorted(nets.NETWORKS)))
+    ap.add_argument("--seconds", type=float, default=1.0)
+    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
+    args = ap.parse_args(argv)
+    names = [n for n in args.nets.split(",") if n]
+    for n in names:
+        if n not in nets.NETWORKS:
+            ap.error(f"--nets: unknown network {n!r}; known: {', '.join(sorted(nets.NETWORKS))}")
+    info = machine.describe()
+    print(f"machine: {machine.headline(info)}")
+    peak = matmul_gflops(args.seconds)
+    print(f"reference: 2048x2048 float32 matmul {peak:,.1f} GFLOP/s")
+    print(f"{'network':<14} {'act ms (30 tg)':>14} {'batch':>6} {'fwd samples/s':>14} {'fwd GFLOP/s':>11}"
+          f" {'f+b samples/s':>14} {'f+b GFLOP/s':>11}")
+    rows = []
+    for name in names:
+        init, apply = nets.make(name)
+        params = init(jax.random.PRNGKey(0), D_IN)
+        lat = latency_ms(apply, params, 30)
+        for batch in (256, 4096):
+            t = throughput(apply, params, batch, 12, args.seconds)
+            rows.append({"network": name, "latency_ms_30_targets": lat, "batch": batch, "targets": 12, **t})
+            print(f"{name:<14} {lat:>14.3f} {batch:>6} {t['forward']['samples_per_s']:>14,.0f}"
+                  f" {t['forward']['gflops']:>11.2f} {t['forward_backward']['samples_per_s']:>14,.0f}"
+                  f" {t['forward_backward']['gflops']:>11.2f}", flush=True)
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / f"nets_throughput-{info['jax_backend']}.json"
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps({"benchmark": "nets_throughput", "date": time.strftime("%Y-%m-%d"), "machine": info,
+                               "matmul_gflops": peak, "rows": rows}, indent=2))
+    os.replace(tmp, path)
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
