@@ -101,6 +101,13 @@ def test_truncation_auto_resets():
     assert int(info["episode_length"]) == P.max_steps
     np.testing.assert_allclose(float(info["episode_return"]), -7.0 + float(r), rtol=1e-6)
     assert not bool(jnp.any(s2.classified))
+    # final_obs is the observation of the reached (truncated) state, not of the fresh one
+    from jaxclass.sim.classifier import draw_noise
+    from jaxclass.sim.observation import observe
+    k_noise, _ = jax.random.split(jax.random.PRNGKey(2))
+    reached = jtransition(s, jnp.zeros(3), draw_noise(k_noise, P), P)[0]
+    np.testing.assert_array_equal(info["final_obs"].features, observe(reached, P).features)
+    np.testing.assert_array_equal(obs.features, observe(s2, P).features)
 
 
 def _one_target_state(belief0, params=P):

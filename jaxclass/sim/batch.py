@@ -49,16 +49,21 @@ def step_batch(
     done = terminated | truncated
     reset_all = jax.vmap(reset_state, in_axes=(0, None))
 
+    final_obs = jax.vmap(observe, in_axes=(0, None))(nxt, params)
+    observe_all = jax.vmap(observe, in_axes=(0, None))
+
     def some(_):
         idx = jnp.nonzero(done, size=cap, fill_value=n)[0]  # slots past the count point beyond the batch
         fresh = reset_all(k_reset[jnp.minimum(idx, n - 1)], params)
-        return jax.tree_util.tree_map(lambda a, f: a.at[idx].set(f, mode="drop"), nxt, fresh)
+        put = lambda a, f: a.at[idx].set(f, mode="drop")
+        return (jax.tree_util.tree_map(put, nxt, fresh),
+                jax.tree_util.tree_map(put, final_obs, observe_all(fresh, params)))
 
     def every(_):
         fresh = reset_all(k_reset, params)
-        return jax.tree_util.tree_map(
-            lambda f, a: jnp.where(done.reshape((n,) + (1,) * (a.ndim - 1)), f, a), fresh, nxt)
+        pick = lambda f, a: jnp.where(done.reshape((n,) + (1,) * (a.ndim - 1)), f, a)
+        return (jax.tree_util.tree_map(pick, fresh, nxt),
+                jax.tree_util.tree_map(pick, observe_all(fresh, params), final_obs))
 
-    out = jax.lax.cond(jnp.sum(done) <= cap, some, every, None)
-    obs = jax.vmap(observe, in_axes=(0, None))(out, params)
-    return obs, out, r, terminated, truncated, dict(info, done=done)
+    out, obs = jax.lax.cond(jnp.sum(done) <= cap, some, every, None)
+    return obs, out, r, terminated, truncated, dict(info, done=done, final_obs=final_obs)

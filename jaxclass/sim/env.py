@@ -85,12 +85,15 @@ def step(
 
     Returns (obs, state, reward, terminated, truncated, info). When the episode ended, `state`
     and `obs` are those of a fresh episode while `reward`, the flags and `info` describe the
-    finished one (`info["done"]`; the `episode_*` entries hold its totals).
+    finished one (`info["done"]`; the `episode_*` entries hold its totals; `info["final_obs"]`
+    is the observation of the state reached, before any reset, for bootstrapping on truncation).
     """
     k_noise, k_reset = jax.random.split(key)
     next_state, r, terminated, truncated, info = transition(state, action, draw_noise(k_noise, params), params)
     done = terminated | truncated
     fresh = reset_state(k_reset, params)
     state_out = jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), fresh, next_state)
-    info = dict(info, done=done)
-    return observe(state_out, params), state_out, r, terminated, truncated, info
+    final_obs = observe(next_state, params)
+    obs = jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), observe(fresh, params), final_obs)
+    info = dict(info, done=done, final_obs=final_obs)
+    return obs, state_out, r, terminated, truncated, info

@@ -1,0 +1,125 @@
+"""Static settings of a PPO run (frozen, hashable) and the presets.
+
+Numbers from the paper's Table I are marked; the others are RLlib defaults or choices explained
+in docs/training.md.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+
+def _int(obj, name, lo, hi, cls_name=None, hi_name=None):
+    v = getattr(obj, name)
+    cls_name = cls_name or type(obj).__name__
+    if isinstance(v, bool) or not isinstance(v, int):
+        raise ValueError(f"{cls_name}.{name} must be an int, got {v!r}")
+    if not lo <= v <= hi:
+        raise ValueError(f"{cls_name}.{name} must be in [{lo}, {hi_name + '=' + str(hi) if hi_name else hi}], got {v}")
+
+
+def _float(obj, name, lo, hi, open_lo=False):
+    v = getattr(obj, name)
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
+            or not ((v > lo) if open_lo else (v >= lo)) or v > hi:
+        raise ValueError(f"{type(obj).__name__}.{name} must be finite and in {'(' if open_lo else '['}{lo}, {hi}], got {v!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class Phase:
+    """One curriculum phase (paper §V-C): `steps` environment steps with a target count drawn
+    uniformly in [min_targets, max_targets] (max_targets is also the padding size)."""
+
+    steps: int
+    min_targets: int
+    max_targets: int
+
+    def __post_init__(self):
+        _int(self, "steps", 1, 10**13, "Phase")
+        _int(self, "max_targets", 1, 1000, "Phase")
+        _int(self, "min_targets", 1, self.max_targets, "Phase", "max_targets")
+
+
+@dataclasses.dataclass(frozen=True)
+class PPOConfig:
+    network: str = "attention"
+    phases: tuple = (Phase(96_000_000, 1, 12), Phase(32_000_000, 1, 6))  # paper §V-C
+    num_envs: int = 250  # x rollout_steps = 16000 environment steps per update (Table I)
+    rollout_steps: int = 64
+    minibatch_size: int = 256  # Table I
+    num_epochs: int = 4
+    learning_rate: float = 3e-4  # Table I
+    ent_coef: float = 0.001  # Table I
+    max_grad_norm: float = 0.1  # Table I
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip_eps: float = 0.3  # RLlib clip_param
+    vf_coef: float = 1.0  # RLlib vf_loss_coeff
+    vf_clip: float = 1000.0  # bound on each sample's squared value error (RLlib: vf_clip_param)
+    kl_coef_init: float = 0.2  # RLlib kl_coeff
+    kl_target: float = 0.01  # RLlib kl_target
+    randomize_beliefs: bool = True  # domain randomisation of initial beliefs (paper §V-C)
+    seed: int = 0
+    num_seeds: int = 1  # independent runs vmapped in one program
+    updates_per_chunk: int = 5  # updates compiled as one lax.scan between host reports
+
+    def __post_init__(self):
+        from jaxclass.nets import NETWORKS
+
+        if self.network not in NETWORKS:
+            raise ValueError(f"PPOConfig.network must be one of {sorted(NETWORKS)}, got {self.network!r}")
+        if not isinstance(self.phases, tuple) or not self.phases or not all(isinstance(p, Phase) for p in self.phases):
+            raise ValueError(f"PPOConfig.phases must be a non-empty tuple of Phase, got {self.phases!r}")
+        _int(self, "num_envs", 1, 10**7)
+        _int(self, "rollout_steps", 1, 10**6)
+        _int(self, "minibatch_size", 1, self.num_envs * self.rollout_steps, hi_name="num_envs * rollout_steps")
+        _int(self, "num_epochs", 1, 1000)
+        _int(self, "seed", 0, 2**31 - 1)
+        _int(self, "num_seeds", 1, 1000)
+        _int(self, "updates_per_chunk", 1, 10**6)
+        for name in ("learning_rate", "max_grad_norm", "vf_clip", "kl_target"):
+            _float(self, name, 0.0, math.inf, open_lo=True)
+        for name in ("ent_coef", "vf_coef", "kl_coef_init"):
+            _float(self, name, 0.0, math.inf)
+        for name in ("gamma", "gae_lambda"):
+            _float(self, name, 0.0, 1.0)
+        _float(self, "clip_eps", 0.0, 1.0, open_lo=True)
+        if not isinstance(self.randomize_beliefs, bool):
+            raise ValueError(f"PPOConfig.randomize_beliefs must be a bool, got {self.randomize_beliefs!r}")
+
+    @property
+    def steps_per_update(self) -> int:
+        return self.num_envs * self.rollout_steps
+
+    @property
+    def num_minibatches(self) -> int:
+        """Minibatches per epoch; the remainder of a shuffled batch is left out that epoch."""
+        return self.steps_per_update // self.minibatch_size
+
+    def replace(self, **changes) -> "PPOConfig":
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d["phases"] = [dataclasses.asdict(p) for p in self.phases]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "PPOConfig":
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - known)
+        if unknown:
+            raise ValueError(f"unknown PPOConfig field(s) {unknown}; known: {sorted(known)}")
+        d = dict(d)
+        if "phases" in d:
+            d["phases"] = tuple(p if isinstance(p, Phase) else Phase(**p) for p in d["phases"])
+        return cls(**d)
+
+
+PRESETS = {
+    # fits in a few minutes on a 2-core CPU and visibly learns: 1-3 targets
+    "default": PPOConfig(phases=(Phase(800_000, 1, 3),), num_envs=64, rollout_steps=64, num_epochs=4,
+                         updates_per_chunk=10),
+    "paper": PPOConfig(),
+}

@@ -1,0 +1,149 @@
+"""One PPO update as a pure function, and a chunk of updates as one `lax.scan` (PureJaxRL-style).
+
+The trainer knows neither the environment nor the network: it takes
+  - `reset(key, env_params) -> (obs, state)` per episode, and `step_batch(keys, state, action,
+    env_params) -> (obs, state, reward, terminated, truncated, info)` over a batch (default:
+    `jax.vmap` of a per-episode `step`), with `obs.features`, `obs.mask` and `info["final_obs"]`
+    (the observation reached before an auto-reset, to bootstrap truncated episodes);
+  - `apply(params, features, mask) -> (mean, log_std, value)` for one observation.
+Stages, each one scan: rollout (env step), GAE (reverse scan), epochs x minibatches (loss).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable
+
+import chex
+import jax
+import jax.numpy as jnp
+import optax
+
+from jaxclass.ppo import distribution as dist
+from jaxclass.ppo.config import PPOConfig
+from jaxclass.ppo.gae import gae
+from jaxclass.ppo.kl_coef import update_kl_coef
+from jaxclass.ppo.loss import Batch, ppo_loss
+
+EPISODE_KEYS = ("episode_return", "episode_length", "classified_fraction", "num_misclassified")
+
+
+@chex.dataclass
+class TrainState:
+    params: chex.ArrayTree
+    opt_state: chex.ArrayTree
+    env_state: chex.ArrayTree
+    obs: chex.ArrayTree
+    key: chex.Array
+    kl_coef: chex.Array  # ()
+    update: chex.Array  # () int32, updates done (all phases)
+    env_steps: chex.Array  # () int32 environment steps done in this program (the driver counts the total)
+
+
+def make_optimizer(config: PPOConfig) -> optax.GradientTransformation:
+    return optax.chain(optax.clip_by_global_norm(config.max_grad_norm), optax.adam(config.learning_rate, eps=1e-5))
+
+
+@dataclasses.dataclass(frozen=True)
+class Trainer:
+    """Pure functions of one phase: `init(key, params=None, opt_state=None, ...)` and
+    `update_chunk(state) -> (state, metrics)` with metrics stacked over the chunk's updates."""
+
+    init: Callable
+    update: Callable
+    update_chunk: Callable
+
+
+def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable, net_init: Callable,
+                 obs_dim: int, step_batch: Callable | None = None, step: Callable | None = None) -> Trainer:
+    if step_batch is None:
+        if step is None:
+            raise ValueError("make_trainer needs step_batch or step")
+        step_batch = jax.vmap(step, in_axes=(0, 0, 0, None))
+    n, t_len = config.num_envs, config.rollout_steps
+    optimizer = make_optimizer(config)
+    v_apply = jax.vmap(apply, in_axes=(None, 0, 0))
+
+    def init(key, params=None, opt_state=None, kl_coef=None, update=0, env_steps=0) -> TrainState:
+        k_net, k_env, k_run = jax.random.split(key, 3)
+        if params is None:
+            params = net_init(k_net, obs_dim)
+        if opt_state is None:
+            opt_state = optimizer.init(params)
+        obs, env_state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(k_env, n), env_params)
+        return TrainState(params=params, opt_state=opt_state, env_state=env_state, obs=obs, key=k_run,
+                          kl_coef=jnp.float32(config.kl_coef_init if kl_coef is None else kl_coef),
+                          update=jnp.int32(update), env_steps=jnp.int32(env_steps))
+
+    def rollout(ts: TrainState):
+        def body(carry, _):
+            env_state, obs, key = carry
+            key, k_act, k_env = jax.random.split(key, 3)
+            mean, log_std, value = v_apply(ts.params, obs.features, obs.mask)
+            action = dist.sample(k_act, mean, log_std)
+            obs2, env_state2, reward, term, trunc, info = step_batch(
+                jax.random.split(k_env, n), env_state, jnp.clip(action, -1.0, 1.0), env_params)
+            final = info["final_obs"]
+            final_value = jax.lax.cond(jnp.any(trunc), lambda: v_apply(ts.params, final.features, final.mask)[2],
+                                       lambda: jnp.zeros_like(value))
+            done = (term | trunc).astype(jnp.float32)
+            episode = {k: jnp.sum(done * info[k]) for k in EPISODE_KEYS if k in info}
+            episode["episodes"] = jnp.sum(done)
+            out = dict(features=obs.features, mask=obs.mask, action=action, log_prob=dist.log_prob(action, mean, log_std),
+                       mean=mean, log_std=log_std, value=value, reward=reward, term=term, trunc=trunc,
+                       final_value=final_value)
+            return (env_state2, obs2, key), (out, episode)
+
+        (env_state, obs, key), (traj, episode) = jax.lax.scan(body, (ts.env_state, ts.obs, ts.key), None, length=t_len)
+        last_value = v_apply(ts.params, obs.features, obs.mask)[2]
+        next_values = jnp.concatenate([traj["value"][1:], last_value[None]], axis=0)
+        next_values = jnp.where(traj["trunc"], traj["final_value"], next_values)
+        adv, target = gae(traj["reward"], traj["value"], next_values, traj["term"], traj["trunc"],
+                          config.gamma, config.gae_lambda)
+        episode = jax.tree_util.tree_map(jnp.sum, episode)
+        return ts.replace(env_state=env_state, obs=obs, key=key), traj, adv, target, episode
+
+    def update(ts: TrainState):
+        ts, traj, adv, target, episode = rollout(ts)
+        flat = lambda x: x.reshape((n * t_len,) + x.shape[2:])
+        batch = Batch(features=flat(traj["features"]), mask=flat(traj["mask"]), action=flat(traj["action"]),
+                      log_prob=flat(traj["log_prob"]), old_mean=flat(traj["mean"]), old_log_std=flat(traj["log_std"]),
+                      advantage=flat(adv), target=flat(target))
+        key, k_epochs = jax.random.split(ts.key)
+        nb, mb = config.num_minibatches, config.minibatch_size
+
+        def epoch(carry, k):
+            idx = jax.random.permutation(k, n * t_len)[: nb * mb].reshape(nb, mb)
+
+            def minibatch(carry, i):
+                params, opt_state = carry
+                b = jax.tree_util.tree_map(lambda x: x[i], batch)
+                grads, aux = jax.grad(ppo_loss, has_aux=True)(
+                    params, apply, b, ts.kl_coef, config.clip_eps, config.vf_coef, config.vf_clip, config.ent_coef)
+                updates, opt_state = optimizer.update(grads, opt_state, params)
+                aux["grad_norm"] = optax.global_norm(grads)
+                return (optax.apply_updates(params, updates), opt_state), aux
+
+            return jax.lax.scan(minibatch, carry, idx)
+
+        (params, opt_state), aux = jax.lax.scan(epoch, (ts.params, ts.opt_state),
+                                                jax.random.split(k_epochs, config.num_epochs))
+        kl_last_epoch = jnp.mean(aux["kl"][-1])  # RLlib: the KL of the last pass over the batch
+        metrics = jax.tree_util.tree_map(jnp.mean, aux)
+        metrics.update(kl_coef=ts.kl_coef, kl_last_epoch=kl_last_epoch, reward_mean=jnp.mean(traj["reward"]),
+                       value_mean=jnp.mean(traj["value"]), action_std=jnp.mean(jnp.exp(traj["log_std"])))
+        episodes = jnp.maximum(episode["episodes"], 1.0)
+        metrics["episodes"] = episode["episodes"]
+        for k in EPISODE_KEYS:
+            if k in episode:  # NaN when no episode ended during this rollout
+                metrics[k] = jnp.where(episode["episodes"] > 0, episode[k] / episodes, jnp.nan)
+        new = ts.replace(params=params, opt_state=opt_state, key=key,
+                         kl_coef=update_kl_coef(ts.kl_coef, kl_last_epoch, config.kl_target),
+                         update=ts.update + 1, env_steps=ts.env_steps + n * t_len)
+        metrics["env_steps"] = new.env_steps
+        return new, metrics
+
+    def update_chunk(ts: TrainState):
+        return jax.lax.scan(lambda s, _: update(s), ts, None, length=config.updates_per_chunk)
+
+    return Trainer(init=init, update=update, update_chunk=update_chunk)
