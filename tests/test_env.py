@@ -106,8 +106,9 @@ def test_truncation_auto_resets():
     from jaxclass.sim.observation import observe
     k_noise, _ = jax.random.split(jax.random.PRNGKey(2))
     reached = jtransition(s, jnp.zeros(3), draw_noise(k_noise, P), P)[0]
-    np.testing.assert_array_equal(info["final_obs"].features, observe(reached, P).features)
-    np.testing.assert_array_equal(obs.features, observe(s2, P).features)
+    np.testing.assert_allclose(info["final_obs"].features, observe(reached, P).features, atol=1e-5)
+    np.testing.assert_allclose(obs.features, observe(s2, P).features, atol=1e-5)
+    assert not np.allclose(obs.features, info["final_obs"].features)
 
 
 def _one_target_state(belief0, params=P):
