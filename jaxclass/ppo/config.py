@@ -118,8 +118,8 @@ class PPOConfig:
 
 
 PRESETS = {
-    # fits in a few minutes on a 2-core CPU and visibly learns: 1-3 targets
-    "default": PPOConfig(phases=(Phase(800_000, 1, 3),), num_envs=64, rollout_steps=64, num_epochs=4,
+    # about 4 minutes on a 2-core CPU, and visibly learns: 1-3 targets, 3M steps
+    "default": PPOConfig(phases=(Phase(3_000_000, 1, 3),), num_envs=64, rollout_steps=64, num_epochs=4,
                          updates_per_chunk=10),
     "paper": PPOConfig(),
 }

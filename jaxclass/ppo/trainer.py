@@ -121,7 +121,7 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                 grads, aux = jax.grad(ppo_loss, has_aux=True)(
                     params, apply, b, ts.kl_coef, config.clip_eps, config.vf_coef, config.vf_clip, config.ent_coef)
                 updates, opt_state = optimizer.update(grads, opt_state, params)
-                aux["grad_norm"] = optax.global_norm(grads)
+                aux["grad_norm"] = jnp.sqrt(sum(jnp.sum(jnp.square(g)) for g in jax.tree_util.tree_leaves(grads)))
                 return (optax.apply_updates(params, updates), opt_state), aux
 
             return jax.lax.scan(minibatch, carry, idx)

@@ -1,0 +1,96 @@
+"""`python -m jaxclass.train`: run folder, exact resume, error exits, non-finite loss handling."""
+
+import json
+import subprocess
+import sys
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from jaxclass import train
+from jaxclass.ppo import Phase, PPOConfig, checkpoint
+
+TINY = PPOConfig(phases=(Phase(4 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256, num_epochs=1,
+                 updates_per_chunk=1, network="deepsets")
+
+
+def _params(out):
+    return checkpoint.load(out / "checkpoint.pkl", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
+
+
+def test_run_folder_and_exact_resume(tmp_path):
+    full = tmp_path / "full"
+    train.run(TINY, full, log=lambda *a, **k: None)
+    for name in ("config.json", "metrics.jsonl", "checkpoint.pkl", "policy.pkl", "learning_curve.png"):
+        assert (full / name).exists(), name
+    rows = [json.loads(x) for x in (full / "metrics.jsonl").read_text().splitlines()]
+    assert [r["update"] for r in rows] == [1, 2, 3, 4]
+    for key in ("env_steps", "steps_per_s", "loss", "pg_loss", "vf_loss", "kl", "kl_coef", "entropy"):
+        assert key in rows[0]
+
+    cut = tmp_path / "cut"
+    lines = []
+
+    def interrupt_after_two(msg, **_):
+        lines.append(msg)
+        if sum(m.startswith("[phase") for m in lines) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        train.run(TINY, cut, log=interrupt_after_two)
+    assert checkpoint.read_meta(cut / "checkpoint.pkl")["total_updates"] == 2
+    train.run(TINY, cut, resume=True, log=lambda *a, **k: None)
+    a, b = _params(full), _params(cut)
+    for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b)):
+        np.testing.assert_allclose(np.asarray(x), np.asarray(y), rtol=1e-6, atol=1e-7)
+    rows_cut = [json.loads(x) for x in (cut / "metrics.jsonl").read_text().splitlines()]
+    assert [r["update"] for r in rows_cut] == [1, 2, 3, 4]
+    np.testing.assert_allclose([r["loss"] for r in rows_cut], [r["loss"] for r in rows], rtol=1e-5)
+
+
+def test_non_finite_loss_stops_and_keeps_last_good_checkpoint(tmp_path, monkeypatch):
+    real = train.step_batch
+
+    def poisoned(keys, state, action, params):
+        obs, s, r, term, trunc, info = real(keys, state, action, params)
+        return obs, s, jnp.where(state.time_step >= 40, jnp.nan, r), term, trunc, info
+
+    monkeypatch.setattr(train, "step_batch", poisoned)
+    with pytest.raises(train.NonFiniteLoss):
+        train.run(TINY, tmp_path, log=lambda *a, **k: None)
+    # update 1 covers steps 0-31 (finite), update 2 reaches step 40: only update 1 is kept
+    assert checkpoint.read_meta(tmp_path / "checkpoint.pkl")["total_updates"] == 1
+    assert len((tmp_path / "metrics.jsonl").read_text().splitlines()) == 1
+
+
+def _cli(*args):
+    return subprocess.run([sys.executable, "-m", "jaxclass.train", *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--no-such-flag"], "unrecognized arguments"),
+    (["--num-envs", "0"], "PPOConfig.num_envs must be in [1"),
+    (["--network", "mlp"], "PPOConfig.network must be one of"),
+    (["--phases", "100:5:2"], "Phase.min_targets must be in [1, max_targets=2]"),
+    (["--gamma", "1.5"], "PPOConfig.gamma"),
+    (["--resume", "/nonexistent/run"], "--resume"),
+])
+def test_cli_errors_exit_2(args, needle):
+    p = _cli(*args)
+    assert p.returncode == 2, p.stderr
+    assert needle in p.stderr
+
+
+def test_cli_config_file_and_flags(tmp_path):
+    cfg = tmp_path / "c.json"
+    cfg.write_text(json.dumps({"num_envs": 8, "num_epochs": 3}))
+    ap = train.make_parser()
+    args = ap.parse_args(["--config", str(cfg), "--num-epochs", "2", "--phases", "1e5:1:4"])
+    c = train.config_from_args(args, ap)
+    assert c.num_envs == 8 and c.num_epochs == 2 and c.phases == (Phase(100000, 1, 4),)
+    cfg.write_text(json.dumps({"num_envz": 8}))
+    with pytest.raises(SystemExit) as e:
+        train.config_from_args(ap.parse_args(["--config", str(cfg)]), ap)
+    assert e.value.code == 2
