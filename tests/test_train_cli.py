@@ -94,3 +94,14 @@ def test_cli_config_file_and_flags(tmp_path):
     with pytest.raises(SystemExit) as e:
         train.config_from_args(ap.parse_args(["--config", str(cfg)]), ap)
     assert e.value.code == 2
+
+
+def test_seeds_run_as_one_program(tmp_path):
+    config = TINY.replace(num_seeds=2, phases=(Phase(2 * 512, 1, 2),))
+    train.run(config, tmp_path, log=lambda *a, **k: None)
+    rows = [json.loads(x) for x in (tmp_path / "metrics.jsonl").read_text().splitlines()]
+    assert len(rows[0]["loss_per_seed"]) == 2 and rows[0]["loss_per_seed"][0] != rows[0]["loss_per_seed"][1]
+    import pickle
+    policy = pickle.loads((tmp_path / "policy.pkl").read_bytes())
+    w = jax.tree_util.tree_leaves(policy["params"])[0]
+    assert w.shape[0] == 2 and not np.allclose(w[0], w[1])

@@ -46,10 +46,13 @@ def make_optimizer(config: PPOConfig) -> optax.GradientTransformation:
 
 @dataclasses.dataclass(frozen=True)
 class Trainer:
-    """Pure functions of one phase: `init(key, params=None, opt_state=None, ...)` and
-    `update_chunk(state) -> (state, metrics)` with metrics stacked over the chunk's updates."""
+    """Pure functions of one phase: `init(key, params=None, opt_state=None, ...)`,
+    `rollout(state) -> (state, trajectory, advantages, targets, episode sums)`, `update(state) ->
+    (state, metrics)` and `update_chunk(state) -> (state, metrics)` with metrics stacked over the
+    chunk's updates."""
 
     init: Callable
+    rollout: Callable
     update: Callable
     update_chunk: Callable
 
@@ -146,4 +149,4 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
     def update_chunk(ts: TrainState):
         return jax.lax.scan(lambda s, _: update(s), ts, None, length=config.updates_per_chunk)
 
-    return Trainer(init=init, update=update, update_chunk=update_chunk)
+    return Trainer(init=init, rollout=rollout, update=update, update_chunk=update_chunk)
