@@ -14,12 +14,14 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import json
 import math
 import os
 import pickle
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import jax
@@ -48,10 +50,16 @@ def updates_in(config: PPOConfig, phase: Phase) -> int:
 
 
 def build(config: PPOConfig, phase: Phase):
-    """Jitted, seed-vmapped init and chunk functions of one phase."""
+    """Jitted, seed-vmapped init and chunk functions of one phase (cached: a resumed or repeated
+    run in the same process reuses the compilations)."""
+    return _build(config, phase, step_batch)
+
+
+@functools.lru_cache(maxsize=16)
+def _build(config: PPOConfig, phase: Phase, env_step_batch):
     net_init, apply = nets.make(config.network)
     env_params = env_params_for(config, phase)
-    tr = make_trainer(config, env_params, reset, apply, net_init, env_params.obs_dim, step_batch=step_batch)
+    tr = make_trainer(config, env_params, reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch)
     init = jax.jit(jax.vmap(tr.init, in_axes=(0, 0, 0, 0, 0, 0)))
     fresh = jax.jit(jax.vmap(lambda k: tr.init(k)))
     chunk = jax.jit(jax.vmap(tr.update_chunk))
@@ -263,7 +271,9 @@ def plot_learning_curve(rows: list[dict], path: Path, config: PPOConfig) -> None
         per = [r.get(key + "_per_seed") for r in rows]
         if per and all(p is not None for p in per):
             arr = np.array([[np.nan if v is None else v for v in p] for p in per], float)
-            ax.fill_between(x, np.nanmin(arr, 1), np.nanmax(arr, 1), alpha=0.25, label="seed range")
+            with warnings.catch_warnings():  # updates in which no episode ended are all-NaN
+                warnings.simplefilter("ignore", RuntimeWarning)
+                ax.fill_between(x, np.nanmin(arr, 1), np.nanmax(arr, 1), alpha=0.25, label="seed range")
         ax.plot(x, y, alpha=0.3, lw=0.8, label="per update (mean over seeds)")
         w = max(1, len(y) // 30)
         valid = np.isfinite(y)
