@@ -31,6 +31,7 @@ import numpy as np
 from jaxclass import nets
 from jaxclass.ppo import PRESETS, Phase, PPOConfig, make_trainer
 from jaxclass.ppo import checkpoint
+from jaxclass.ppo.sharding import data_mesh, shard_train_state
 from jaxclass.sim import EnvParams, reset, step_batch
 
 CHECKPOINT = "checkpoint.pkl"
@@ -180,6 +181,10 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print) -> dict:
         checkpoint.save(out / CHECKPOINT, ts, {"phase": phase_i, "update_in_phase": update_in_phase,
                                                "total_updates": total_updates, "total_steps": total_steps})
 
+    mesh = data_mesh()
+    if config.num_envs % mesh.devices.size:
+        raise ValueError(f"PPOConfig.num_envs ({config.num_envs}) must be a multiple of the number of devices "
+                         f"({mesh.devices.size}) to shard the environments over them")
     t_start, steps_at_start = None, total_steps  # the rate is counted from the end of the first chunk
     try:
         while phase_i < len(config.phases):
@@ -191,6 +196,8 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print) -> dict:
             elif update_in_phase == 0:  # new phase: keep the learner, start new episodes
                 ts = init(seed_keys(config, phase_i), ts.params, ts.opt_state, ts.kl_coef, ts.update,
                           jnp.zeros_like(ts.env_steps))
+            if mesh.devices.size > 1:
+                ts = shard_train_state(ts, mesh)
             while update_in_phase < n_updates:
                 t0 = time.perf_counter()
                 new_ts, metrics = chunk(ts)
@@ -311,6 +318,9 @@ def main(argv: list[str] | None = None) -> int:
         config = config_from_args(args, ap)
         out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
         resume = False
+    devices = jax.device_count()
+    if config.num_envs % devices:
+        ap.error(f"PPOConfig.num_envs ({config.num_envs}) must be a multiple of the number of devices ({devices})")
     try:
         run(config, out, resume)
     except NonFiniteLoss as err:
