@@ -1,0 +1,132 @@
+"""Quadrotor model and MPC: box, reaching goals, warm starts, vmap, optimality, LQR, gradients."""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from jaxclass.mpc import (MPCParams, QuadrotorParams, closed_loop, closed_loop_cost, continuous, hover_state,
+                          init_solver, mpc_step, solve, step)
+from jaxclass.mpc.lqr import closed_loop_lqr
+from jaxclass.mpc.solver import shift
+
+Q, M = QuadrotorParams(), MPCParams()
+U_MAX = np.asarray(Q.u_max, np.float32)
+fly = jax.jit(closed_loop, static_argnums=(2, 3, 4))
+fly_many = jax.jit(jax.vmap(closed_loop, in_axes=(0, 0, None, None, None)), static_argnums=(2, 3, 4))
+
+
+def _starts(n, seed, radius=3.0):
+    rng = np.random.default_rng(seed)
+    pos = np.c_[rng.uniform(-radius, radius, (n, 2)), 4.0 + rng.uniform(-0.5, 0.5, n)]
+    return jnp.asarray(np.stack([np.asarray(hover_state(p, y)) for p, y in zip(pos, rng.uniform(-3, 3, n))]),
+                       jnp.float32)
+
+
+def test_hover_is_an_equilibrium_and_signs():
+    x = hover_state(jnp.array([1.0, 2.0, 4.0]), 0.3)
+    np.testing.assert_allclose(step(x, jnp.zeros(4), Q), x, atol=1e-7)
+    d = continuous(hover_state(jnp.zeros(3), 0.0).at[7].set(0.1), jnp.zeros(4), Q)  # pitched
+    assert float(d[3]) > 0 and abs(float(d[4])) < 1e-7  # nose-down pitch: forward
+    d = continuous(hover_state(jnp.zeros(3), 0.0).at[6].set(0.1), jnp.zeros(4), Q)  # rolled
+    assert float(d[4]) < 0  # roll right: to -y
+    np.testing.assert_allclose(float(d[4]), -Q.g * np.tan(0.1), rtol=1e-6)
+
+
+def test_rk4_matches_fine_euler():
+    x = hover_state(jnp.array([0.0, 0.0, 4.0]), 0.5).at[3:8].set(jnp.array([0.5, -0.3, 0.2, 0.1, -0.15]))
+    u = jnp.array([0.1, -0.2, 0.5, 1.0])
+    fine = x
+    for _ in range(1000):
+        fine = fine + (Q.tau_l / 1000) * continuous(fine, u, Q)
+    np.testing.assert_allclose(step(x, u, Q), fine, atol=2e-5)
+
+
+def test_inputs_never_leave_the_box():
+    x0 = _starts(16, 0, radius=20.0)  # far goals: saturating inputs
+    goals = jnp.asarray(np.random.default_rng(1).uniform(-20, 20, (16, 4)) * [1, 1, 0.1, 0.2] + [0, 0, 4, 0],
+                        jnp.float32)
+    _, us, _ = fly_many(x0, goals, 60, Q, M)
+    assert np.all(np.abs(np.asarray(us)) <= U_MAX)
+    assert np.max(np.abs(np.asarray(us)) / U_MAX) > 0.95  # the box was reached: the check means something
+
+
+def test_reaches_static_goals_from_random_starts():
+    x0 = _starts(6, 2)
+    goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (6, 1))
+    xs, _, _ = fly_many(x0, goals, 100, Q, M)  # 5 s
+    late = np.asarray(xs[:, 80:])  # the last second
+    pos_err = np.linalg.norm(late[..., :3] - np.asarray(goals[:, None, :3]), axis=-1)
+    yaw_err = np.degrees(np.abs((late[..., 8] + np.pi) % (2 * np.pi) - np.pi))
+    assert pos_err.max() < 0.1 and yaw_err.max() < 5.0, (pos_err.max(), yaw_err.max())
+
+
+def test_warm_start_needs_fewer_iterations():
+    goal = jnp.array([0.0, 0.0, 4.0, 0.0])
+    xs, _, s = fly(hover_state(jnp.array([2.0, 1.0, 4.0]), 0.3), goal, 10, Q, M)
+    _, warm = solve(s.z, xs[-1], goal, Q, M, iterations=40)
+    _, cold = solve(jnp.zeros_like(s.z), xs[-1], goal, Q, M, iterations=40)
+    target = float(cold[M.iterations - 1])  # what a cold start reaches within the budget
+    n_warm = int(np.argmax(np.asarray(warm) <= target)) + 1
+    assert np.asarray(warm).min() <= target and n_warm < M.iterations // 2, (n_warm, target)
+
+
+def test_vmapped_solves_equal_single_solves():
+    x0 = _starts(4, 3)
+    goals = jnp.asarray(np.random.default_rng(4).normal(size=(4, 4)) + [0, 0, 4, 0], jnp.float32)
+    states = jax.vmap(lambda _: init_solver(M))(jnp.arange(4))
+    u_b, s_b = jax.jit(jax.vmap(mpc_step, in_axes=(0, 0, 0, None, None)), static_argnums=(3, 4))(states, x0, goals, Q, M)
+    one = jax.jit(mpc_step, static_argnums=(3, 4))
+    for i in range(4):
+        u, s = one(init_solver(M), x0[i], goals[i], Q, M)
+        np.testing.assert_allclose(u_b[i], u, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(s_b.z[i], s.z, rtol=1e-5, atol=1e-5)
+
+
+def test_fixed_budget_close_to_converged_reference():
+    x0 = _starts(4, 5)
+    goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (4, 1))
+    xs, us, _ = fly_many(x0, goals, 80, Q, M)
+    xr, ur, _ = fly_many(x0, goals, 80, Q, M.replace(iterations=200))
+    for i in range(4):
+        c = float(closed_loop_cost(xs[i], us[i], goals[i]))
+        c_ref = float(closed_loop_cost(xr[i], ur[i], goals[i]))
+        assert c <= 1.10 * c_ref, (c, c_ref)
+
+
+@pytest.mark.parametrize("goal", [[0.1, 0.05, 4.02, 0.05], [0.2, -0.1, 3.95, -0.1], [-0.15, 0.1, 4.0, 0.08]])
+def test_small_offsets_fly_like_lqr(goal):
+    goal = jnp.asarray(goal, jnp.float32)
+    x0 = hover_state(jnp.array([0.0, 0.0, 4.0]), 0.0)
+    xs, us, _ = fly(x0, goal, 60, Q, M)
+    xl, ul = closed_loop_lqr(x0, goal, 60, Q)
+    assert np.all(np.abs(np.asarray(ul)) < U_MAX)  # no saturation: the comparison is fair
+    offset = float(jnp.linalg.norm(goal[:3] - x0[:3]))
+    dev = np.linalg.norm(np.asarray(xs[:, :3] - xl[:, :3]), axis=1).max()
+    # 1 s horizon with the paper's normalised terminal term vs infinite-horizon LQR: close, not equal
+    assert dev < 0.25 * offset, dev / offset
+    assert float(jnp.linalg.norm(xs[-1, :3] - goal[:3])) < 0.02
+
+
+def test_closed_loop_cost_differentiable_in_goal():
+    x0 = hover_state(jnp.array([1.0, -1.0, 4.0]), 0.2)
+
+    def f(goal):
+        xs, us, _ = closed_loop(x0, goal, 20, Q, M)
+        return closed_loop_cost(xs, us, goal)
+
+    g = jax.jit(jax.grad(f))(jnp.array([0.0, 0.0, 4.0, 0.0]))
+    assert np.all(np.isfinite(np.asarray(g))) and float(jnp.max(jnp.abs(g))) > 0
+
+
+def test_non_finite_inputs_hover_and_keep_state():
+    s = init_solver(M).replace(z=jnp.ones((M.horizon, 4)))
+    u, s2 = jax.jit(mpc_step)(s, hover_state(jnp.zeros(3), 0.0).at[0].set(jnp.nan), jnp.zeros(4))
+    assert np.all(np.asarray(u) == 0) and np.all(np.asarray(s2.z) == 1)
+
+
+def test_bad_params():
+    with pytest.raises(ValueError, match="MPCParams.horizon"):
+        MPCParams(horizon=0)
+    with pytest.raises(ValueError, match="QuadrotorParams.max_vz"):
+        QuadrotorParams(max_vz=-1.0)
