@@ -29,7 +29,7 @@ def _conflate(b, p):
 
 
 def reset(rng: np.random.Generator, n: int, p: EnvParams) -> dict:
-    """`n` fresh episodes (same distribution as `jaxclass.sim.reset`, different random stream)."""
+    """`n` fresh episodes (first-order drone) (same distribution as `jaxclass.sim.reset`, different random stream)."""
     m, c = p.max_targets, p.num_classes
     count = rng.integers(p.min_targets, p.max_targets + 1, size=n)
     active = np.arange(m)[None, :] < count[:, None]
@@ -56,6 +56,8 @@ def reset(rng: np.random.Generator, n: int, p: EnvParams) -> dict:
         "belief": np.full((n, m, c), 1.0 / c, F),
         "classified": np.zeros((n, m), bool),
         "measurement": np.full((n, m, c), 1.0 / c, F),
+        "quad_state": np.zeros((n, 9), F),  # first-order drone only: the quadrotor is not modelled here
+        "mpc_z": np.zeros((n, 0, 4), F),
         "time_step": np.zeros(n, np.int32),
         "episode_return": np.zeros(n, F),
     }

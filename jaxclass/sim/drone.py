@@ -7,6 +7,7 @@ first-order drone reaches that viewpoint within the step.
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
 
 from jaxclass.sim.params import EnvParams
@@ -47,3 +48,35 @@ def move_drone(
     new_pos = jnp.clip(pos + rotate(d_body, yaw), 0.0, params.arena_size)
     new_yaw = wrap_angle(yaw + dyaw)
     return new_pos, new_yaw, (new_pos - pos) / params.dt
+
+
+def fly_quadrotor(quad_state: jnp.ndarray, mpc_z: jnp.ndarray, pos: jnp.ndarray, yaw: jnp.ndarray,
+                  action: jnp.ndarray, params: EnvParams):
+    """The MPC flies the quadrotor for dt toward the recommended viewpoint (paper §IV-C).
+
+    The MPC's goal is where the recommended motion leads over its horizon: the displacement of
+    this step extrapolated to the horizon's length (N tau_l / dt times, 4 by default), inside the
+    arena, at `drone_altitude`, and yaw + dyaw. Aiming only at this step's viewpoint (0.5 m away
+    at most) makes the MPC brake for it every step, and the drone would cruise at a third of
+    v_max (docs/mpc.md). `dt / tau_l` MPC steps. Returns new (quad_state, mpc_z, planar
+    position, yaw, planar velocity); the planar position is kept inside the arena.
+    """
+    from jaxclass.mpc.dynamics import step as quad_step
+    from jaxclass.mpc.solver import SolverState, mpc_step
+
+    d_body, dyaw = viewpoint_displacement(action, params)
+    lookahead = params.mpc.horizon * params.quad.tau_l / params.dt
+    target = jnp.clip(pos + lookahead * rotate(d_body, yaw), 0.0, params.arena_size)
+    goal = jnp.concatenate([target, jnp.array([params.drone_altitude]), (yaw + dyaw)[None]])
+    # unwrap the goal yaw next to the drone's so that the MPC turns the short way
+    goal = goal.at[3].set(quad_state[8] + wrap_angle(goal[3] - quad_state[8]))
+
+    def body(carry, _):
+        x, z = carry
+        u, s = mpc_step(SolverState(z=z), x, goal, params.quad, params.mpc)
+        return (quad_step(x, u, params.quad), s.z), None
+
+    (x, z), _ = jax.lax.scan(body, (quad_state, mpc_z), None, length=params.control_steps)
+    new_pos = jnp.clip(x[:2], 0.0, params.arena_size)
+    x = x.at[:2].set(new_pos).at[8].set(wrap_angle(x[8]))
+    return x, z, new_pos, x[8], x[3:5]

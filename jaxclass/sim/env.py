@@ -12,7 +12,7 @@ import jax.numpy as jnp
 
 from jaxclass.sim.classifier import ClassifierNoise, classify, draw_noise
 from jaxclass.sim.conflation import conflate
-from jaxclass.sim.drone import move_drone, sanitize_action, viewpoint_displacement
+from jaxclass.sim.drone import fly_quadrotor, move_drone, sanitize_action, viewpoint_displacement
 from jaxclass.sim.observation import observe
 from jaxclass.sim.params import EnvParams
 from jaxclass.sim.randomize import reset_state
@@ -37,7 +37,12 @@ def transition(
     """
     a = sanitize_action(action)
     d_body, dyaw = viewpoint_displacement(a, params)
-    drone_pos, drone_yaw, drone_vel = move_drone(state.drone_pos, state.drone_yaw, a, params)
+    if params.drone_model == "quadrotor":
+        quad_state, mpc_z, drone_pos, drone_yaw, drone_vel = fly_quadrotor(
+            state.quad_state, state.mpc_z, state.drone_pos, state.drone_yaw, a, params)
+    else:
+        drone_pos, drone_yaw, drone_vel = move_drone(state.drone_pos, state.drone_yaw, a, params)
+        quad_state, mpc_z = state.quad_state, state.mpc_z
     pos, vel, heading = move_targets(
         state.target_pos, state.target_vel, state.target_heading, state.target_static, state.active, params
     )
@@ -53,6 +58,8 @@ def transition(
         drone_pos=drone_pos,
         drone_yaw=drone_yaw,
         drone_vel=drone_vel,
+        quad_state=quad_state,
+        mpc_z=mpc_z,
         target_pos=pos,
         target_vel=vel,
         target_heading=heading,

@@ -12,6 +12,10 @@ import math
 
 import jax
 
+from jaxclass.mpc.params import MPCParams, QuadrotorParams
+
+DRONE_MODELS = ("first_order", "quadrotor")
+
 
 @dataclasses.dataclass(frozen=True)
 class EnvParams:
@@ -48,6 +52,10 @@ class EnvParams:
     yaw_rate_max: float = math.radians(60.0)  # rad/s (paper §V-B)
     drone_altitude: float = 4.0  # m, camera height above the ground
     camera_pitch: float = math.radians(35.0)  # rad, downward tilt of the optical axis
+
+    drone_model: str = "first_order"  # or "quadrotor": the MPC flies the quadrotor model (paper §IV-C)
+    quad: QuadrotorParams = QuadrotorParams()  # quadrotor model (drone_model="quadrotor")
+    mpc: MPCParams = MPCParams()  # its MPC; dt / quad.tau_l control steps per policy step
 
     # --- camera and black-box classifier model (paper §V-A) -----------------------------------
     focal_px: float = 400.0  # px
@@ -104,6 +112,13 @@ class EnvParams:
         _check_float(self, "error_rate", 0.0, 1.0)
         _check_float(self, "outside_penalty", 0.0, 1.0)
         _check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
+        if self.drone_model not in DRONE_MODELS:
+            raise ValueError(f"EnvParams.drone_model must be one of {DRONE_MODELS}, got {self.drone_model!r}")
+        if not isinstance(self.quad, QuadrotorParams) or not isinstance(self.mpc, MPCParams):
+            raise ValueError("EnvParams.quad and EnvParams.mpc must be QuadrotorParams and MPCParams")
+        ratio = self.dt / self.quad.tau_l
+        if self.drone_model == "quadrotor" and abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError(f"EnvParams.dt ({self.dt} s) must be a whole multiple of quad.tau_l ({self.quad.tau_l} s)")
         if not isinstance(self.randomize_beliefs, bool):
             raise ValueError(f"EnvParams.randomize_beliefs must be a bool, got {self.randomize_beliefs!r}")
         cells = self.placement_cells_per_side**2
@@ -133,6 +148,16 @@ class EnvParams:
     def max_dyaw(self) -> float:
         """Largest commanded yaw change per step (rad)."""
         return self.yaw_rate_max * self.dt
+
+    @property
+    def control_steps(self) -> int:
+        """MPC control periods per policy step (dt / tau_l, 5 by default)."""
+        return int(round(self.dt / self.quad.tau_l))
+
+    @property
+    def mpc_horizon(self) -> int:
+        """Rows of EnvState.mpc_z: the MPC horizon with the quadrotor, 0 with the first-order drone."""
+        return self.mpc.horizon if self.drone_model == "quadrotor" else 0
 
     @property
     def obs_dim(self) -> int:

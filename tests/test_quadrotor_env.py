@@ -1,0 +1,52 @@
+"""The simulator with the MPC-flown quadrotor (EnvParams.drone_model = "quadrotor")."""
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from jaxclass.policies import handcrafted
+from jaxclass.rollout import run_episodes
+from jaxclass.sim import EnvParams, reset, step_batch
+
+P = EnvParams(max_targets=4, drone_model="quadrotor")
+
+
+def test_quadrotor_rollout_is_finite_and_inside_the_arena():
+    n = 32
+    keys = jax.random.split(jax.random.PRNGKey(0), n)
+    _, s = jax.vmap(reset, in_axes=(0, None))(keys, P)
+    assert s.mpc_z.shape == (n, P.mpc.horizon, 4)
+
+    @jax.jit
+    def roll(s, key):
+        def body(s, k):
+            ka, ks = jax.random.split(k)
+            a = jax.random.uniform(ka, (n, 3), minval=-1.5, maxval=1.5)
+            a = jnp.where(jax.random.uniform(jax.random.fold_in(ka, 1), (n, 3)) < 0.02, jnp.nan, a)
+            obs, s, r, *_ = step_batch(jax.random.split(ks, n), s, a, P)
+            return s, (r, s.drone_pos, s.quad_state)
+        return jax.lax.scan(body, s, jax.random.split(key, 60))
+
+    s, (r, pos, quad) = roll(s, jax.random.PRNGKey(1))
+    assert np.all(np.isfinite(np.asarray(r))) and np.all(np.isfinite(np.asarray(quad)))
+    assert np.all((np.asarray(pos) >= 0) & (np.asarray(pos) <= P.arena_size))
+    np.testing.assert_allclose(np.asarray(quad[..., :2]), np.asarray(pos), atol=1e-5)  # one pose, two views
+
+
+def test_same_policy_flies_both_drones_and_loses_little():
+    policy = functools.partial(handcrafted, distance=3.0)
+    key = jax.random.PRNGKey(0)
+    frac = {}
+    for model in ("first_order", "quadrotor"):
+        s = run_episodes(key, policy, P.replace(drone_model=model), 32)
+        frac[model] = float(np.sum(s["num_classified"]) / np.sum(s["num_targets"]))
+    # measured: 1.00 first-order, 0.97 quadrotor (64 episodes)
+    assert frac["first_order"] > 0.9 and frac["quadrotor"] > frac["first_order"] - 0.1, frac
+
+
+def test_bad_drone_model():
+    with pytest.raises(ValueError, match="EnvParams.drone_model must be one of"):
+        EnvParams(drone_model="helicopter")
