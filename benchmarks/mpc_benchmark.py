@@ -1,0 +1,111 @@
+"""MPC speed and tracking quality.
+
+    python benchmarks/mpc_benchmark.py [--repeats 50]
+
+(a) per-step solve time of `mpc_step` (jit, warm-started) for 1, 64 and 1024 drones: median and
+    p95 over `--repeats` calls after warm-up;
+(b) closed-loop tracking from 32 random starts (up to 3 m and 3 rad away) to a hover goal over
+    5 s: final error, settling time (position within 0.1 m and yaw within 5 deg for good) for the
+    MPC, the LQR of the model linearised about hover (same stage weights, inputs unbounded, so
+    it may violate the box), and that LQR saturated to the box; maximum input-box violation.
+Writes `benchmarks/results/mpc_benchmark-<backend>.json`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from benchmarks import machine  # noqa: E402
+from jaxclass.mpc import MPCParams, QuadrotorParams, closed_loop, hover_state, init_solver, mpc_step  # noqa: E402
+from jaxclass.mpc.lqr import closed_loop_lqr, gain  # noqa: E402
+
+Q, M = QuadrotorParams(), MPCParams()
+
+
+def solve_times(n: int, repeats: int) -> dict:
+    rng = np.random.default_rng(0)
+    x = jnp.asarray(np.stack([np.asarray(hover_state(np.r_[rng.uniform(-3, 3, 2), 4.0], rng.uniform(-3, 3)))
+                              for _ in range(n)]), jnp.float32)
+    goal = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (n, 1))
+    s = jax.vmap(lambda _: init_solver(M))(jnp.arange(n))
+    f = jax.jit(jax.vmap(mpc_step, in_axes=(0, 0, 0, None, None)), static_argnums=(3, 4))
+    for _ in range(3):
+        u, s = f(s, x, goal, Q, M)
+    jax.block_until_ready(u)
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        u, s = f(s, x, goal, Q, M)
+        np.asarray(u)
+        times.append(time.perf_counter() - t0)
+    return {"median_ms": 1e3 * float(np.median(times)), "p95_ms": 1e3 * float(np.percentile(times, 95))}
+
+
+def tracking(n: int = 32, steps: int = 100) -> dict:
+    rng = np.random.default_rng(1)
+    x0 = jnp.asarray(np.stack([np.asarray(hover_state(np.r_[rng.uniform(-3, 3, 2), 4 + rng.uniform(-.5, .5)],
+                                                      rng.uniform(-3, 3))) for _ in range(n)]), jnp.float32)
+    goal = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (n, 1))
+    u_max = np.asarray(Q.u_max, np.float32)
+    k = gain(Q, M)
+    runs = {
+        "mpc": jax.jit(jax.vmap(lambda x, g: closed_loop(x, g, steps, Q, M)[:2]))(x0, goal),
+        "lqr": jax.jit(jax.vmap(lambda x, g: closed_loop_lqr(x, g, steps, Q, k=k)))(x0, goal),
+        "saturated_lqr": jax.jit(jax.vmap(lambda x, g: closed_loop_lqr(x, g, steps, Q, k=k, saturate=True)))(x0, goal),
+    }
+    out = {}
+    for name, (xs, us) in runs.items():
+        xs, us = np.asarray(xs), np.asarray(us)
+        pos = np.linalg.norm(xs[..., :3] - np.asarray(goal[:, None, :3]), axis=-1)
+        yaw = np.degrees(np.abs((xs[..., 8] + np.pi) % (2 * np.pi) - np.pi))
+        ok = (pos < 0.1) & (yaw < 5.0)
+        settle = [next((t for t in range(steps) if ok[i, t:].all()), None) for i in range(n)]
+        settled = [t * Q.tau_l for t in settle if t is not None]
+        out[name] = {"final_pos_err_m": float(pos[:, -1].mean()), "final_yaw_err_deg": float(yaw[:, -1].mean()),
+                     "settled": f"{len(settled)}/{n}",
+                     "settling_time_s_median": float(np.median(settled)) if settled else None,
+                     "max_box_violation": float(np.max(np.maximum(np.abs(us) - u_max, 0.0) / u_max))}
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=50)
+    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
+    args = ap.parse_args(argv)
+    info = machine.describe()
+    print(f"machine: {machine.headline(info)}")
+    print(f"MPC: horizon {M.horizon} x {Q.tau_l} s, {M.iterations} Adam iterations per solve")
+    print(f"{'drones':>7} {'median ms':>10} {'p95 ms':>8}")
+    times = {}
+    for n in (1, 64, 1024):
+        times[n] = solve_times(n, args.repeats)
+        print(f"{n:>7} {times[n]['median_ms']:>10.2f} {times[n]['p95_ms']:>8.2f}", flush=True)
+    track = tracking()
+    print(f"{'controller':<14} {'final m':>8} {'final deg':>9} {'settled':>8} {'settle s':>9} {'box viol.':>10}")
+    for name, r in track.items():
+        st = "n/a" if r["settling_time_s_median"] is None else f"{r['settling_time_s_median']:.2f}"
+        print(f"{name:<14} {r['final_pos_err_m']:>8.3f} {r['final_yaw_err_deg']:>9.2f} {r['settled']:>8} {st:>9}"
+              f" {r['max_box_violation']:>10.3f}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / f"mpc_benchmark-{info['jax_backend']}.json"
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps({"benchmark": "mpc", "date": time.strftime("%Y-%m-%d"), "machine": info,
+                               "solve_times": {str(k): v for k, v in times.items()}, "tracking": track}, indent=2))
+    os.replace(tmp, path)
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
