@@ -13,14 +13,11 @@ Prints a table, writes `benchmarks/results/env_throughput-<backend>.json`.
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 import time
 from pathlib import Path
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -108,12 +105,7 @@ def main(argv: list[str] | None = None) -> int:
                          "jax_step_batch_steps_per_s": b, "numpy_steps_per_s": p,
                          "speedup_vmap_step": j / p, "speedup_step_batch": b / p})
             print(f"{m:>7} {n:>6} {j:>14,.0f} {b:>14,.0f} {p:>12,.0f} {j / p:>9.1f}x {b / p:>10.1f}x", flush=True)
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / f"env_throughput-{info['jax_backend']}.json"
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps({"benchmark": "env_throughput", "date": time.strftime("%Y-%m-%d"),
-                               "machine": info, "seconds_per_cell": args.seconds, "rows": rows}, indent=2))
-    os.replace(tmp, path)
+    path = machine.write_result(args.out, "env_throughput", info, {"seconds_per_cell": args.seconds, "rows": rows})
     print(f"wrote {path}")
     return 0
 

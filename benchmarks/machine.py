@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import json
 import os
 import platform
+import time
+from pathlib import Path
 
 import jax
 import numpy as np
@@ -37,3 +40,14 @@ def describe() -> dict:
 def headline(info: dict) -> str:
     return (f"{info['cpu']} ({info['cpu_cores']} cores), JAX {info['jax']} on {info['jax_backend']} "
             f"[{', '.join(sorted(set(info['jax_devices'])))}], NumPy {info['numpy']}")
+
+
+def write_result(out_dir: Path, name: str, info: dict, payload: dict) -> Path:
+    """Write `<out_dir>/<name>-<backend>.json` atomically, with the benchmark name, date and machine."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path = out_dir / f"{name}-{info['jax_backend']}.json"
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps({"benchmark": name, "date": time.strftime("%Y-%m-%d"), "machine": info, **payload},
+                              indent=2))
+    os.replace(tmp, path)
+    return path

@@ -14,8 +14,6 @@ Writes `benchmarks/results/mpc_benchmark-<backend>.json`.
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -97,12 +95,8 @@ def main(argv=None) -> int:
         st = "n/a" if r["settling_time_s_median"] is None else f"{r['settling_time_s_median']:.2f}"
         print(f"{name:<14} {r['final_pos_err_m']:>8.3f} {r['final_yaw_err_deg']:>9.2f} {r['settled']:>8} {st:>9}"
               f" {r['max_box_violation']:>10.3f}")
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / f"mpc_benchmark-{info['jax_backend']}.json"
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps({"benchmark": "mpc", "date": time.strftime("%Y-%m-%d"), "machine": info,
-                               "solve_times": {str(k): v for k, v in times.items()}, "tracking": track}, indent=2))
-    os.replace(tmp, path)
+    path = machine.write_result(args.out, "mpc_benchmark", info,
+                                {"solve_times": {str(k): v for k, v in times.items()}, "tracking": track})
     print(f"wrote {path}")
     return 0
 

@@ -13,8 +13,6 @@
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 import time
 from pathlib import Path
@@ -121,12 +119,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{name:<14} {lat:>14.3f} {batch:>6} {t['forward']['samples_per_s']:>14,.0f}"
                   f" {t['forward']['gflops']:>11.2f} {t['forward_backward']['samples_per_s']:>14,.0f}"
                   f" {t['forward_backward']['gflops']:>11.2f}", flush=True)
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / f"nets_throughput-{info['jax_backend']}.json"
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps({"benchmark": "nets_throughput", "date": time.strftime("%Y-%m-%d"), "machine": info,
-                               "matmul_gflops": peak, "rows": rows}, indent=2))
-    os.replace(tmp, path)
+    path = machine.write_result(args.out, "nets_throughput", info, {"matmul_gflops": peak, "rows": rows})
     print(f"wrote {path}")
     return 0
 

@@ -15,14 +15,11 @@ Writes `benchmarks/results/train_throughput-<backend>.json`.
 from __future__ import annotations
 
 import argparse
-import json
-import os
 import sys
 import time
 from pathlib import Path
 
 import jax
-import jax.numpy as jnp
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine  # noqa: E402
@@ -85,13 +82,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{k[:-2]:<12} {v:>9.3f} {100 * v / t_full:>5.0f}%")
     print(f"{'total':<12} {t_full:>9.3f}   100%   -> {sps:,.0f} environment steps/s "
           f"({1.28e8 / sps / 3600:.1f} h for the paper's 1.28e8 steps)")
-    args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / f"train_throughput-{info['jax_backend']}.json"
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps({"benchmark": "train_throughput", "date": time.strftime("%Y-%m-%d"), "machine": info,
-                               "config": config.to_dict(), "targets": args.targets, "steps_per_update": steps,
-                               "update_s": t_full, "env_steps_per_s": sps, "split": parts}, indent=2))
-    os.replace(tmp, path)
+    path = machine.write_result(args.out, "train_throughput", info, {
+        "config": config.to_dict(), "targets": args.targets, "steps_per_update": steps, "update_s": t_full,
+        "env_steps_per_s": sps, "split": parts})
     print(f"wrote {path}")
     return 0
 

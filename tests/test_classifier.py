@@ -1,6 +1,5 @@
 """The black-box classifier model (paper §V-A): ordering of evidence and its failure cases."""
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest

@@ -8,7 +8,6 @@ import pytest
 from jaxclass.mpc import (MPCParams, QuadrotorParams, closed_loop, closed_loop_cost, continuous, hover_state,
                           init_solver, mpc_step, solve, step)
 from jaxclass.mpc.lqr import closed_loop_lqr
-from jaxclass.mpc.solver import shift
 
 Q, M = QuadrotorParams(), MPCParams()
 U_MAX = np.asarray(Q.u_max, np.float32)

@@ -1,7 +1,6 @@
 """Non-learned policies and the episode runner."""
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
 from conftest import make_state
