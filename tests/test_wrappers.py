@@ -73,3 +73,11 @@ def test_render_frame():
     env.reset(seed=0)
     img = env.render()
     assert img.shape == (400, 400, 3) and img.dtype == np.uint8 and img.std() > 5
+
+
+def test_vector_env_returns_writable_arrays():
+    venv = GymVectorEnv(2, P)
+    venv.reset(seed=0)
+    obs, r, term, trunc, info = venv.step(np.zeros((2, 3), np.float32))
+    for a in (obs, r, term, trunc, info["final_obs"]):
+        assert a.flags.writeable

@@ -51,12 +51,11 @@ class GymVectorEnv(gym.vector.VectorEnv):
         actions = np.asarray(actions, np.float32).reshape(self.num_envs, 3)
         obs, self._state, r, term, trunc, info = self._step(jax.random.split(k, self.num_envs), self._state, actions,
                                                             self.params)
-        done = np.asarray(info["done"])
-        out = {k: np.asarray(v) for k, v in info.items() if k != "final_obs"}
+        done = np.array(info["done"])
+        out = {k: np.array(v) for k, v in info.items() if k != "final_obs"}  # writable copies
         out["final_obs"] = flatten_obs(info["final_obs"].features, info["final_obs"].mask)
         out["_final_obs"] = done
-        return (flatten_obs(obs.features, obs.mask), np.asarray(r, np.float32), np.asarray(term), np.asarray(trunc),
-                out)
+        return (flatten_obs(obs.features, obs.mask), np.array(r, np.float32), np.array(term), np.array(trunc), out)
 
     def render(self):
         if self.render_mode != "rgb_array" or self._state is None:
