@@ -8,7 +8,8 @@ Same scenario (exactly --targets targets), same environment steps, same PPO batc
 lambda 0.95). SB3 trains through `jaxclass.wrappers.GymVectorEnv` (all episodes stepped in one
 jitted call; an adapter gives SB3 its VecEnv interface) with an MLP over the flattened
 observation (SB3's default 64-64 tanh MlpPolicy); jaxclass trains the attention policy with its
-own PPO. Reported side by side: environment steps/s (wall time including compilation for
+own PPO, and also a flat 64-64 tanh MLP like SB3's (`jaxclass.nets` "mlp"), so that the
+pipelines are compared with the same network. Reported side by side: environment steps/s (wall time including compilation for
 jaxclass), wall time, and the fraction of targets classified in the episodes that ended during
 the last quarter of training. Writes `benchmarks/results/vs_sb3-<backend>.json`.
 """
@@ -96,11 +97,11 @@ def run_sb3(args) -> dict:
             "policy": "SB3 MlpPolicy (64-64 tanh) over the flattened observation"}
 
 
-def run_jaxclass(args) -> dict:
+def run_jaxclass(args, network: str) -> dict:
     from jaxclass import train
     from jaxclass.ppo import Phase, PPOConfig
 
-    config = PPOConfig(phases=(Phase(args.steps, args.targets, args.targets),), num_envs=args.num_envs,
+    config = PPOConfig(network=network, phases=(Phase(args.steps, args.targets, args.targets),), num_envs=args.num_envs,
                        rollout_steps=args.rollout_steps, num_epochs=4, randomize_beliefs=False, updates_per_chunk=4)
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
@@ -115,7 +116,7 @@ def run_jaxclass(args) -> dict:
     return {"wall_s": wall, "env_steps": steps, "steps_per_s": steps / wall,
             "steady_steps_per_s": float(np.median(steady)) if steady else None,
             "classified_fraction_last_quarter": float(np.mean(late)) if late else None,
-            "policy": "jaxclass attention policy; steps_per_s includes compilation, steady_steps_per_s not"}
+            "policy": f"jaxclass {network} policy; steps_per_s includes compilation, steady_steps_per_s not"}
 
 
 def main(argv=None) -> int:
@@ -134,19 +135,23 @@ def main(argv=None) -> int:
     info = machine.describe()
     print(f"machine: {machine.headline(info)}")
     print(f"{args.targets} targets, {args.steps:,} env steps, {args.num_envs} envs x {args.rollout_steps} steps per update")
-    res = {"jaxclass": run_jaxclass(args)}
-    print(f"jaxclass done in {res['jaxclass']['wall_s']:.1f} s", flush=True)
-    res["sb3"] = run_sb3(args)
-    print(f"{'':<10} {'steps/s (wall)':>15} {'steps/s (steady)':>17} {'wall s':>8} {'classified (last 25%)':>22}")
+    res = {}
+    for network in ("attention", "mlp"):
+        res[f"jaxclass-{network}"] = run_jaxclass(args, network)
+        print(f"jaxclass {network} done in {res[f'jaxclass-{network}']['wall_s']:.1f} s", flush=True)
+    res["sb3-mlp"] = run_sb3(args)
+    print(f"{'':<19} {'steps/s (wall)':>15} {'steps/s (steady)':>17} {'wall s':>8} {'classified (last 25%)':>22}")
     for k, r in res.items():
         c = "n/a" if r["classified_fraction_last_quarter"] is None else f"{r['classified_fraction_last_quarter']:.3f}"
-        print(f"{k:<10} {r['steps_per_s']:>15,.0f} {r['steady_steps_per_s']:>17,.0f} {r['wall_s']:>8.1f} {c:>22}")
-    ratio = res["jaxclass"]["steps_per_s"] / res["sb3"]["steps_per_s"]
-    steady = res["jaxclass"]["steady_steps_per_s"] / res["sb3"]["steady_steps_per_s"]
-    print(f"jaxclass / SB3 steps/s: {ratio:.1f}x over the wall time, {steady:.1f}x after compilation")
+        print(f"{k:<19} {r['steps_per_s']:>15,.0f} {r['steady_steps_per_s']:>17,.0f} {r['wall_s']:>8.1f} {c:>22}")
+    sb3 = res["sb3-mlp"]["steady_steps_per_s"]
+    ratios = {k: {"wall": r["steps_per_s"] / res["sb3-mlp"]["steps_per_s"], "steady": r["steady_steps_per_s"] / sb3}
+              for k, r in res.items() if k.startswith("jaxclass")}
+    for k, v in ratios.items():
+        print(f"{k} / SB3 steps/s: {v['wall']:.1f}x over the wall time, {v['steady']:.1f}x after compilation")
     import torch
     path = machine.write_result(args.out, "vs_sb3", info, {"args": vars(args) | {"out": str(args.out)}, "results": res,
-                                                           "speedup_wall": ratio, "speedup_steady": steady, "torch": torch.__version__})
+                                                           "speedup_vs_sb3": ratios, "torch": torch.__version__})
     print(f"wrote {path}")
     return 0
 

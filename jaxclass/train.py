@@ -58,7 +58,9 @@ def build(config: PPOConfig, phase: Phase):
 
 @functools.lru_cache(maxsize=16)
 def _build(config: PPOConfig, phase: Phase, env_step_batch):
-    net_init, apply = nets.make(config.network)
+    # the flat mlp is tied to one observation size; the set networks are not
+    net_config = nets.MLPConfig(max_targets=phase.max_targets) if config.network == "mlp" else None
+    net_init, apply = nets.make(config.network, net_config)
     env_params = env_params_for(config, phase)
     tr = make_trainer(config, env_params, reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch)
     init = jax.jit(jax.vmap(tr.init, in_axes=(0, 0, 0, 0, 0, 0)))

@@ -10,7 +10,7 @@ from jaxclass import nets
 from jaxclass.nets.lstm_policy import LSTMConfig, read_sequence, reading_order
 
 D_IN = 9
-NAMES = sorted(nets.NETWORKS)
+NAMES = sorted(set(nets.NETWORKS) - {"mlp"})  # the set networks; mlp is tested on its own below
 
 
 def _obs(seed, m=7, real=5, classified=(1,)):
@@ -30,7 +30,7 @@ def net(request):
 
 
 def test_unknown_name_lists_known_ones():
-    with pytest.raises(ValueError, match="known: attention, deepsets, lstm, single_target"):
+    with pytest.raises(ValueError, match="known: attention, deepsets, lstm, mlp, single_target"):
         nets.make("transformer")
     with pytest.raises(TypeError):
         nets.make("lstm", nets.AttentionConfig())
@@ -175,3 +175,18 @@ def test_attention_matches_numpy_reference():
     want = _np_forward(params, f, m, cfg.num_heads, cfg.head_dim)
     for a, b in zip(got, want):
         np.testing.assert_allclose(np.asarray(a), b, rtol=2e-4, atol=2e-4)
+
+
+def test_mlp_reads_the_flat_observation():
+    init, apply = nets.make("mlp", nets.MLPConfig(max_targets=7))
+    params = init(jax.random.PRNGKey(0), D_IN)
+    f, m = _obs(20, m=7)
+    mean, log_std, value = jax.jit(apply)(params, f, m)
+    assert mean.shape == (3,) and np.isfinite(float(value))
+    # it is not permutation invariant (a flat MLP), and says so when given another size
+    perm = np.arange(7)[::-1]
+    assert not np.allclose(apply(params, f[perm], m[perm])[2], value)
+    with pytest.raises(ValueError, match="max_targets=7"):
+        apply(params, *_obs(0, m=9))
+    grads = jax.grad(lambda p: jnp.sum(apply(p, f, m)[0]) + apply(p, f, m)[2])(params)
+    assert all(bool(jnp.all(jnp.isfinite(g))) for g in jax.tree_util.tree_leaves(grads))

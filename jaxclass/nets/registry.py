@@ -5,12 +5,14 @@ from __future__ import annotations
 from jaxclass.nets.attention_policy import AttentionConfig, make_attention
 from jaxclass.nets.deepsets_policy import DeepSetsConfig, make_deepsets
 from jaxclass.nets.lstm_policy import LSTMConfig, make_lstm
+from jaxclass.nets.mlp_policy import MLPConfig, make_mlp
 from jaxclass.nets.single_target_policy import SingleTargetConfig, make_single_target
 
 NETWORKS = {
     "attention": (AttentionConfig, make_attention),
     "deepsets": (DeepSetsConfig, make_deepsets),
     "lstm": (LSTMConfig, make_lstm),
+    "mlp": (MLPConfig, make_mlp),  # flat observation, for comparisons with flat-observation learners
     "single_target": (SingleTargetConfig, make_single_target),
 }
 
