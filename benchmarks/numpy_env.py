@@ -52,6 +52,8 @@ def reset(rng: np.random.Generator, n: int, p: EnvParams) -> dict:
         "target_heading": heading.astype(F),
         "target_static": static,
         "target_class": rng.integers(0, c, (n, m)).astype(np.int32),
+        "target_goal": np.zeros((n, m, 2), F),  # constant-velocity dynamics only
+        "target_desired_speed": np.zeros((n, m), F),
         "active": active,
         "belief": np.full((n, m, c), 1.0 / c, F),
         "classified": np.zeros((n, m), bool),

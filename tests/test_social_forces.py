@@ -58,3 +58,35 @@ def test_inactive_walkers_take_no_part():
     f_alone = forces(pos[:1], jnp.zeros((1, 2)), pos[:1] + 5.0, jnp.ones(1), jnp.array([True]), L, P)
     np.testing.assert_allclose(f_with[0], f_alone[0], rtol=1e-6)
     assert np.all(np.asarray(f_with[1]) == 0)
+
+
+def test_simulator_with_social_forces():
+    """EnvParams(dynamics="social_forces"): walkers head for goals, get new ones, stay apart."""
+    from jaxclass.sim import EnvParams, reset, step_batch
+
+    p = EnvParams(max_targets=8, min_targets=8, dynamics="social_forces", static_fraction=0.0)
+    n = 16
+    _, s = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(0), n), p)
+    goal0 = np.asarray(s.target_goal)
+
+    @jax.jit
+    def roll(s):
+        def body(s, k):
+            _, s, r, *_ = step_batch(jax.random.split(k, n), s, jnp.zeros((n, 3)), p)
+            return s, (s.target_pos, s.target_vel, s.target_goal, r)
+        return jax.lax.scan(body, s, jax.random.split(jax.random.PRNGKey(1), 300))  # 75 s
+
+    s, (ps, vs, goals, r) = roll(s)
+    ps, vs, goals = np.asarray(ps), np.asarray(vs), np.asarray(goals)
+    assert np.all(np.isfinite(ps)) and np.all(np.isfinite(np.asarray(r)))
+    assert ps.min() >= p.target_radius - 1e-4 and ps.max() <= p.arena_size - p.target_radius + 1e-4
+    # walkers move toward their goal: the distance to the first goal shrinks at first
+    d0 = np.linalg.norm(ps[0] - goal0, axis=-1)
+    d20 = np.linalg.norm(ps[20] - goal0, axis=-1)
+    assert np.mean(d20 < d0) > 0.9
+    assert (goals != goal0[None]).any()  # some reached their goal and got a new one
+    speed = np.linalg.norm(vs, axis=-1)
+    assert speed.max() <= P.speed_cap * p.target_speed_max + 1e-4
+    d = np.linalg.norm(ps[:, :, :, None] - ps[:, :, None, :], axis=-1)
+    d[:, :, np.arange(8), np.arange(8)] = np.inf
+    assert d.min() > 2 * p.target_radius - 0.05, d.min()

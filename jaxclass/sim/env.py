@@ -18,7 +18,7 @@ from jaxclass.sim.params import EnvParams
 from jaxclass.sim.randomize import reset_state
 from jaxclass.sim.reward import reward as reward_fn
 from jaxclass.sim.state import EnvState, Observation
-from jaxclass.sim.targets import move_targets
+from jaxclass.sim.targets import move_targets, move_walkers
 
 
 def reset(key: jax.Array, params: EnvParams = EnvParams()) -> tuple[Observation, EnvState]:
@@ -43,9 +43,15 @@ def transition(
     else:
         drone_pos, drone_yaw, drone_vel = move_drone(state.drone_pos, state.drone_yaw, a, params)
         quad_state, mpc_z = state.quad_state, state.mpc_z
-    pos, vel, heading = move_targets(
-        state.target_pos, state.target_vel, state.target_heading, state.target_static, state.active, params
-    )
+    if params.dynamics == "social_forces":
+        pos, vel, heading, goal = move_walkers(
+            state.target_pos, state.target_vel, state.target_heading, state.target_goal, state.target_desired_speed,
+            state.target_static, state.active, noise.goal_u, params)
+    else:
+        pos, vel, heading = move_targets(
+            state.target_pos, state.target_vel, state.target_heading, state.target_static, state.active, params
+        )
+        goal = state.target_goal
     probs, detected = classify(drone_pos, drone_yaw, pos, heading, state.target_class, state.active, noise, params)
     fuse = state.active & ~state.classified
     belief = jnp.where(fuse[:, None], conflate(state.belief, probs), state.belief)
@@ -63,6 +69,7 @@ def transition(
         target_pos=pos,
         target_vel=vel,
         target_heading=heading,
+        target_goal=goal,
         belief=belief,
         classified=classified,
         measurement=probs,

@@ -13,8 +13,10 @@ import math
 import jax
 
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
+from jaxclass.sim.social_forces import SocialForceParams
 
 DRONE_MODELS = ("first_order", "quadrotor")
+DYNAMICS = ("constant_velocity", "social_forces")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -46,6 +48,8 @@ class EnvParams:
     static_fraction: float = 0.2  # probability that a target is static (paper §V-C)
     physics_substeps: int = 2  # collision substeps per dt (no tunnelling, see docs/api.md)
     separation_iters: int = 1  # Jacobi passes that push overlapping targets apart
+    dynamics: str = "constant_velocity"  # or "social_forces": walkers to random goals (docs/dynamics.md)
+    social: SocialForceParams = SocialForceParams()
 
     # --- drone ---------------------------------------------------------------------------------
     v_max: float = 2.0  # m/s per horizontal axis (paper §V-B)
@@ -112,6 +116,10 @@ class EnvParams:
         _check_float(self, "error_rate", 0.0, 1.0)
         _check_float(self, "outside_penalty", 0.0, 1.0)
         _check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
+        if self.dynamics not in DYNAMICS:
+            raise ValueError(f"EnvParams.dynamics must be one of {DYNAMICS}, got {self.dynamics!r}")
+        if not isinstance(self.social, SocialForceParams):
+            raise ValueError("EnvParams.social must be a SocialForceParams")
         if self.drone_model not in DRONE_MODELS:
             raise ValueError(f"EnvParams.drone_model must be one of {DRONE_MODELS}, got {self.drone_model!r}")
         if not isinstance(self.quad, QuadrotorParams) or not isinstance(self.mpc, MPCParams):

@@ -92,6 +92,19 @@ def sample_beliefs(key: jax.Array, params: EnvParams) -> jnp.ndarray:
     return (1.0 - a) * uniform + a * d
 
 
+def goals_from_uniforms(u: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
+    """Goal positions (..., 2) in m from uniforms, at least one diameter from the walls."""
+    margin = 2.0 * params.target_radius
+    return margin + u * (params.arena_size - 2.0 * margin)
+
+
+def sample_goals(key: jax.Array, params: EnvParams) -> jnp.ndarray:
+    """(max_targets, 2) first social-force goals; zeros (and no draw) for constant velocity."""
+    if params.dynamics != "social_forces":
+        return jnp.zeros((params.max_targets, 2), jnp.float32)
+    return goals_from_uniforms(jax.random.uniform(key, (params.max_targets, 2)), params)
+
+
 def reset_state(key: jax.Array, params: EnvParams) -> EnvState:
     """A fresh, domain-randomised episode."""
     m, c = params.max_targets, params.num_classes
@@ -117,6 +130,9 @@ def reset_state(key: jax.Array, params: EnvParams) -> EnvState:
         target_heading=heading,
         target_static=static,
         target_class=target_class,
+        target_goal=sample_goals(jax.random.fold_in(key, 2), params),
+        target_desired_speed=jnp.where(static, 0.0, jnp.minimum(jnp.sqrt(jnp.sum(vel * vel, -1)),
+                                                                params.target_speed_max)).astype(jnp.float32),
         active=active,
         belief=sample_beliefs(k_belief, params),
         classified=jnp.zeros(m, dtype=bool),

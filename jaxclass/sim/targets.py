@@ -35,3 +35,34 @@ def move_targets(
     for _ in range(params.physics_substeps):
         pos, vel = physics_substep(pos, vel, static, active, sub_dt, params)
     return pos, vel, heading_of(vel, heading)
+
+
+def move_walkers(
+    pos: jnp.ndarray,
+    vel: jnp.ndarray,
+    heading: jnp.ndarray,
+    goal: jnp.ndarray,
+    desired_speed: jnp.ndarray,
+    static: jnp.ndarray,
+    active: jnp.ndarray,
+    goal_u: jnp.ndarray,
+    params: EnvParams,
+):
+    """Social-force walkers over dt (docs/dynamics.md): `physics_substeps` Euler substeps of the
+    forces, then walls and overlap resolved as for constant velocity (a safety net: the forces
+    keep walkers apart). A walker within goal_radius of its goal gets a new one from `goal_u`.
+    Returns (pos, vel, heading, goal)."""
+    from jaxclass.sim.collisions import separate
+    from jaxclass.sim.randomize import goals_from_uniforms
+    from jaxclass.sim.social_forces import reached, social_step
+
+    walking = active & ~static
+    sub_dt = params.dt / params.physics_substeps
+    lo, hi = params.target_radius, params.arena_size - params.target_radius
+    for _ in range(params.physics_substeps):
+        pos, vel = social_step(pos, vel, goal, desired_speed, walking, sub_dt, params.arena_size, params.social)
+        clipped = jnp.clip(pos, lo, hi)
+        vel = jnp.where(clipped != pos, 0.0, vel)  # pressed against a wall: stop that component
+        pos = separate(clipped, static, active, params)
+    goal = jnp.where((walking & reached(pos, goal, params.social))[:, None], goals_from_uniforms(goal_u, params), goal)
+    return pos, vel, heading_of(vel, heading), goal
