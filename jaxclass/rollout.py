@@ -19,12 +19,16 @@ from jaxclass.sim.observation import observe
 Policy = Callable  # (key, obs, state, params) -> action (3,)
 
 
-@functools.partial(jax.jit, static_argnums=(1, 2, 3))
-def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes: int) -> dict:
-    """Final statistics (compiled once per policy, params and count) of `num_episodes` episodes, each an array of shape (num_episodes,).
+@functools.partial(jax.jit, static_argnums=(1, 2, 3, 4))
+def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes: int, series: bool = False) -> dict:
+    """Final statistics (compiled once per policy, params and count) of `num_episodes` episodes,
+    each an array of shape (num_episodes,).
 
     Keys: num_targets, num_classified, num_misclassified, episode_length (steps),
     episode_return, terminated, max_simultaneous (most unclassified targets observed in one step).
+    With `series`, also per step (num_episodes, max_steps): `classified_series` (classified so far,
+    held after the end), `observed_series` (unclassified targets observed that step, 0 after the
+    end), and `initial_target_pos` (num_episodes, M, 2) to check that methods share episodes.
     """
 
     def one(k):
@@ -48,7 +52,10 @@ def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes
             }
             state = keep(state, nxt)
             stats = keep(stats, new_stats)
-            return (state, observe(state, params), done | term | trunc, stats), None
+            step_out = None
+            if series:
+                step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]))
+            return (state, observe(state, params), done | term | trunc, stats), step_out
 
         stats0 = {
             "num_targets": jnp.sum(state.active).astype(jnp.int32),
@@ -60,7 +67,10 @@ def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes
             "max_simultaneous": jnp.int32(0),
         }
         carry = (state, obs, jnp.bool_(False), stats0)
-        (_, _, _, stats), _ = jax.lax.scan(body, carry, jax.random.split(k_run, params.max_steps))
+        (_, _, _, stats), per_step = jax.lax.scan(body, carry, jax.random.split(k_run, params.max_steps))
+        if series:
+            stats = dict(stats, classified_series=per_step[0], observed_series=per_step[1],
+                         initial_target_pos=state.target_pos)
         return stats
 
     return jax.vmap(one)(jax.random.split(key, num_episodes))

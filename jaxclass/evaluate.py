@@ -1,0 +1,211 @@
+"""Evaluate policies on identical episodes: `python -m jaxclass.evaluate [flags]` (paper §VI-C/D).
+
+    python -m jaxclass.evaluate --policy random,handcrafted,runs/my-run --targets 1,5,10 \\
+        --episodes 50 --dynamics constant_velocity,social_forces --drone first_order --out eval/
+
+For every cell (dynamics x target count) all methods fly the same episodes (the same keys).
+A trained policy is a run folder of `python -m jaxclass.train` (its policy.pkl); it acts with
+the mean of its Gaussian, and each training seed is evaluated on its own (mean and standard
+deviation across seeds; standard error across episodes). Metrics: % of targets classified at
+`--time-s` (75 s), % misclassified at the end, targets classified over time, unclassified
+targets observed simultaneously over time. Writes results.json, results.md and figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pickle
+import sys
+import time
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from jaxclass import nets
+from jaxclass.policies import handcrafted, random_policy
+from jaxclass.rollout import run_episodes
+from jaxclass.sim import EnvParams
+
+BUILTIN = {"random": random_policy, "handcrafted": handcrafted}
+DEFAULT_TARGETS = "1,5,10,15,20,25,30,35,40"
+
+
+class UsageError(ValueError):
+    pass
+
+
+def load_policies(spec: str) -> dict:
+    """name -> list of policies (one per training seed; built-ins have one)."""
+    out = {}
+    for name in [s for s in spec.split(",") if s]:
+        if name in BUILTIN:
+            out[name] = [BUILTIN[name]]
+            continue
+        path = Path(name) / "policy.pkl"
+        if not Path(name).is_dir():
+            raise UsageError(f"--policy: {name!r} is neither a built-in ({', '.join(BUILTIN)}) nor a run folder")
+        if not path.exists():
+            raise UsageError(f"--policy: {name!r} has no policy.pkl (train it to the end, or it is not a run folder)")
+        saved = pickle.loads(path.read_bytes())
+        if saved["network"] == "mlp":
+            raise UsageError(f"--policy: {name!r} is a flat mlp policy, tied to its training target count")
+        _, apply = nets.make(saved["network"])
+        seeds = jax.tree_util.tree_leaves(saved["params"])[0].shape[0]
+        out[Path(name).name] = [_network_policy(apply, jax.tree_util.tree_map(lambda x, i=i: jnp.asarray(x[i]),
+                                                                                saved["params"])) for i in range(seeds)]
+    return out
+
+
+def _network_policy(apply, params):
+    def policy(key, obs, state, env_params):
+        mean, _, _ = apply(params, obs.features, obs.mask)
+        return jnp.clip(mean, -1.0, 1.0)
+
+    return policy
+
+
+def cell_metrics(classified_series, num_targets, num_misclassified, observed_series, t_index: int) -> dict:
+    """Metrics of one method in one cell from per-episode arrays (NumPy; see module docstring)."""
+    frac_t = classified_series[:, t_index] / num_targets
+    n = len(frac_t)
+    return {
+        "pct_classified_at_t": 100.0 * float(np.mean(frac_t)),
+        "pct_classified_at_t_stderr": 100.0 * float(np.std(frac_t, ddof=1) / np.sqrt(n)) if n > 1 else 0.0,
+        "pct_misclassified": 100.0 * float(np.sum(num_misclassified) / np.sum(num_targets)),
+        "classified_over_time": np.mean(classified_series, axis=0).tolist(),
+        "observed_over_time": np.mean(observed_series, axis=0).tolist(),
+    }
+
+
+def _ints(text: str) -> list[int]:
+    try:
+        vals = [int(v) for v in text.split(",") if v]
+    except ValueError:
+        raise UsageError(f"--targets must be comma-separated integers, got {text!r}")
+    if not vals or min(vals) < 1:
+        raise UsageError(f"--targets must be integers >= 1, got {text!r}")
+    return vals
+
+
+def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str, episodes: int, seed: int,
+             time_s: float, log=print) -> dict:
+    results = {"targets": targets, "dynamics": dynamics, "drone": drone, "episodes": episodes, "seed": seed,
+               "time_s": time_s, "methods": {}}
+    cells = [(d, n) for d in dynamics for n in targets]
+    t0 = time.perf_counter()
+    for ci, (dyn, n) in enumerate(cells):
+        try:
+            params = EnvParams(min_targets=n, max_targets=n, dynamics=dyn, drone_model=drone)
+        except ValueError as err:
+            raise UsageError(str(err))
+        t_index = min(params.max_steps, int(round(time_s / params.dt))) - 1
+        key = jax.random.fold_in(jax.random.PRNGKey(seed), ci)
+        for name, seeds in policies.items():
+            per_seed = []
+            for pol in seeds:
+                s = {k: np.asarray(v) for k, v in run_episodes(key, pol, params, episodes, True).items()}
+                per_seed.append(cell_metrics(s["classified_series"], s["num_targets"], s["num_misclassified"],
+                                             s["observed_series"], t_index))
+            pct = [m["pct_classified_at_t"] for m in per_seed]
+            agg = dict(per_seed[0], pct_classified_at_t=float(np.mean(pct)),
+                       pct_classified_at_t_seed_std=float(np.std(pct)), seeds=len(per_seed),
+                       pct_misclassified=float(np.mean([m["pct_misclassified"] for m in per_seed])))
+            results["methods"].setdefault(name, {}).setdefault(dyn, {})[str(n)] = agg
+        done = ci + 1
+        eta = (time.perf_counter() - t0) / done * (len(cells) - done)
+        bar = "#" * int(30 * done / len(cells))
+        log(f"[{bar:<30}] {done}/{len(cells)} cells ({dyn}, {n} targets)  ETA {eta:5.0f} s", flush=True)
+    return results
+
+
+def write_outputs(results: dict, out: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "results.json").write_text(json.dumps(results, indent=1))
+    lines = [f"% of targets classified at {results['time_s']:g} s ({results['episodes']} episodes per cell, "
+             f"{results['drone']} drone; ± standard error across episodes)", ""]
+    for dyn in results["dynamics"]:
+        lines += [f"### {dyn}", "", "| method | " + " | ".join(str(n) for n in results["targets"]) + " | misclassified % |",
+                  "|---" * (len(results["targets"]) + 2) + "|"]
+        for name, by_dyn in results["methods"].items():
+            cells = by_dyn[dyn]
+            row = [f"{cells[str(n)]['pct_classified_at_t']:.1f} ± {cells[str(n)]['pct_classified_at_t_stderr']:.1f}"
+                   for n in results["targets"]]
+            mis = np.mean([cells[str(n)]["pct_misclassified"] for n in results["targets"]])
+            lines.append(f"| {name} | " + " | ".join(row) + f" | {mis:.2f} |")
+        lines.append("")
+    (out / "results.md").write_text("\n".join(lines))
+    fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4), squeeze=False,
+                             constrained_layout=True)
+    for ax, dyn in zip(axes[0], results["dynamics"]):
+        for name, by_dyn in results["methods"].items():
+            y = [by_dyn[dyn][str(n)]["pct_classified_at_t"] for n in results["targets"]]
+            e = [by_dyn[dyn][str(n)]["pct_classified_at_t_stderr"] for n in results["targets"]]
+            ax.errorbar(results["targets"], y, yerr=e, marker="o", capsize=3, label=name)
+        ax.axvline(12, color="grey", ls=":", lw=1)  # the largest count seen in training (paper preset)
+        ax.set_title(dyn)
+        ax.set_xlabel("number of targets")
+        ax.set_ylabel(f"% classified at {results['time_s']:g} s")
+        ax.set_ylim(0, 100)
+        ax.grid(alpha=0.3)
+    axes[0][0].legend()
+    fig.savefig(out / "pct_classified_vs_targets.png", dpi=100)
+    plt.close(fig)
+    n30 = 30 if 30 in results["targets"] else max(results["targets"])
+    for key, label, fname in (("observed_over_time", "unclassified targets observed simultaneously",
+                               "simultaneous_observations"),
+                              ("classified_over_time", "targets classified", "classification_speed")):
+        fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4),
+                                 squeeze=False, constrained_layout=True)
+        for ax, dyn in zip(axes[0], results["dynamics"]):
+            for name, by_dyn in results["methods"].items():
+                y = np.asarray(by_dyn[dyn][str(n30)][key])
+                ax.plot(np.arange(1, len(y) + 1) * EnvParams().dt, y, label=name)
+            ax.set_title(f"{dyn}, {n30} targets")
+            ax.set_xlabel("time (s)")
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+        axes[0][0].legend()
+        fig.savefig(out / f"{fname}_{n30}_targets.png", dpi=100)
+        plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m jaxclass.evaluate", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--policy", default="random,handcrafted", help="built-in names or run folders, comma-separated")
+    ap.add_argument("--targets", default=DEFAULT_TARGETS)
+    ap.add_argument("--episodes", type=int, default=50)
+    ap.add_argument("--dynamics", default="constant_velocity,social_forces")
+    ap.add_argument("--drone", choices=("first_order", "mpc"), default="first_order")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--time-s", type=float, default=75.0, help="time at which the classified share is read (s)")
+    ap.add_argument("--out", type=Path, default=Path("eval"))
+    args = ap.parse_args(argv)
+    try:
+        if args.episodes < 1:
+            raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
+        if not 0 < args.time_s <= EnvParams().max_steps * EnvParams().dt:
+            raise UsageError(f"--time-s must be in (0, {EnvParams().max_steps * EnvParams().dt:g}], got {args.time_s}")
+        policies = load_policies(args.policy)
+        if not policies:
+            raise UsageError("--policy: give at least one policy")
+        targets = _ints(args.targets)
+        dynamics = [d for d in args.dynamics.split(",") if d]
+        drone = "quadrotor" if args.drone == "mpc" else "first_order"
+        results = evaluate(policies, targets, dynamics, drone, args.episodes, args.seed, args.time_s)
+    except UsageError as err:
+        ap.error(str(err))
+    write_outputs(results, args.out)
+    print(f"wrote {args.out}/results.json, results.md and figures")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,71 @@
+"""`python -m jaxclass.evaluate`: identical episodes per method, metrics by hand, outputs, errors."""
+
+import json
+
+import jax
+import numpy as np
+import pytest
+
+from jaxclass import evaluate, train
+from jaxclass.policies import handcrafted, random_policy
+from jaxclass.ppo import Phase, PPOConfig
+from jaxclass.rollout import run_episodes
+from jaxclass.sim import EnvParams
+
+
+def test_cell_metrics_by_hand():
+    classified = np.array([[0, 1, 2, 2], [0, 0, 1, 3]])  # 2 episodes x 4 steps
+    observed = np.array([[1, 2, 0, 0], [0, 1, 1, 2]])
+    m = evaluate.cell_metrics(classified, np.array([2, 4]), np.array([0, 1]), observed, t_index=2)
+    # at step index 2: 2/2 and 1/4 classified -> mean 62.5%; stderr = std([1, .25], ddof=1)/sqrt(2)
+    assert m["pct_classified_at_t"] == pytest.approx(62.5)
+    assert m["pct_classified_at_t_stderr"] == pytest.approx(100 * np.std([1, 0.25], ddof=1) / np.sqrt(2))
+    assert m["pct_misclassified"] == pytest.approx(100 * 1 / 6)
+    assert m["classified_over_time"] == [0.0, 0.5, 1.5, 2.5]
+    assert m["observed_over_time"] == [0.5, 1.5, 0.5, 1.0]
+
+
+def test_methods_share_episodes():
+    p = EnvParams(min_targets=3, max_targets=3, max_steps=60)
+    key = jax.random.PRNGKey(4)
+    a = run_episodes(key, random_policy, p, 8, True)
+    b = run_episodes(key, handcrafted, p, 8, True)
+    np.testing.assert_array_equal(a["initial_target_pos"], b["initial_target_pos"])
+    s = np.asarray(b["classified_series"])
+    assert np.all(np.diff(s, axis=1) >= 0) and np.all(s <= 3)
+    np.testing.assert_array_equal(s[:, -1], np.asarray(b["num_classified"]))
+
+
+def test_cli_with_builtin_and_trained_policies(tmp_path):
+    run = tmp_path / "run"
+    train.run(PPOConfig(phases=(Phase(1024, 1, 2),), num_envs=16, rollout_steps=32, num_epochs=1, network="deepsets",
+                        updates_per_chunk=1), run, log=lambda *a, **k: None)
+    out = tmp_path / "eval"
+    assert evaluate.main(["--policy", f"random,handcrafted,{run}", "--targets", "1,2", "--episodes", "3",
+                          "--dynamics", "constant_velocity", "--time-s", "10", "--out", str(out)]) == 0
+    res = json.loads((out / "results.json").read_text())
+    assert set(res["methods"]) == {"random", "handcrafted", "run"}
+    cell = res["methods"]["handcrafted"]["constant_velocity"]["1"]
+    assert len(cell["classified_over_time"]) == EnvParams().max_steps
+    for name in ("results.md", "pct_classified_vs_targets.png", "simultaneous_observations_2_targets.png",
+                 "classification_speed_2_targets.png"):
+        assert (out / name).exists(), name
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--policy", "nosuch"], "neither a built-in"),
+    (["--targets", "0"], "--targets must be integers >= 1"),
+    (["--episodes", "0"], "--episodes must be >= 1"),
+    (["--dynamics", "teleport"], "EnvParams.dynamics must be one of"),
+])
+def test_bad_arguments_exit_2(args, needle, capsys):
+    with pytest.raises(SystemExit) as e:
+        evaluate.main(args + ["--targets", "1"] if "--targets" not in args else args)
+    assert e.value.code == 2
+    assert needle in capsys.readouterr().err
+
+
+def test_run_folder_without_policy_exits_2(tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:
+        evaluate.main(["--policy", str(tmp_path), "--targets", "1"])
+    assert e.value.code == 2 and "no policy.pkl" in capsys.readouterr().err
