@@ -1,0 +1,129 @@
+"""Animate one episode top-down: `python -m jaxclass.render [--policy handcrafted] [--out episode.gif]`.
+
+Arena, drone with its camera's field of view, targets coloured by belief (blue = class 0, red =
+class 1; black ring once classified, a cross if classified wrongly), the occluded ones drawn
+hollow, and time / classified count in the corner. Writes a GIF (Pillow through matplotlib), or
+an MP4 when the name ends in .mp4 and ffmpeg is installed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from jaxclass.evaluate import UsageError, load_policies
+from jaxclass.sim import EnvParams, reset, transition
+from jaxclass.sim.camera import camera_centre
+from jaxclass.sim.classifier import draw_noise
+from jaxclass.sim.observation import observe
+from jaxclass.sim.occlusion import line_of_sight
+
+
+def episode_states(policy, params: EnvParams, seed: int) -> list:
+    """Host copies of every state of one episode (the reset state first)."""
+    key = jax.random.PRNGKey(seed)
+    k_reset, key = jax.random.split(key)
+    obs, state = reset(k_reset, params)
+
+    @jax.jit
+    def one(state, obs, k):
+        k_act, k_noise = jax.random.split(k)
+        nxt, _, term, trunc, _ = transition(state, policy(k_act, obs, state, params), draw_noise(k_noise, params), params)
+        return nxt, observe(nxt, params), term | trunc
+
+    states = [jax.tree_util.tree_map(np.asarray, state)]
+    for _ in range(params.max_steps):
+        key, k = jax.random.split(key)
+        state, obs, done = one(state, obs, k)
+        states.append(jax.tree_util.tree_map(np.asarray, state))
+        if bool(done):
+            break
+    return states
+
+
+def animate(states: list, params: EnvParams, out: Path, fps: int = 8) -> int:
+    """Write the animation; returns the number of frames."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
+    from matplotlib.patches import Circle, Wedge
+
+    fig, ax = plt.subplots(figsize=(6, 6))
+    half_fov = np.degrees(np.arctan(0.5 * params.image_width / params.focal_px))
+    visible_fn = jax.jit(lambda s: line_of_sight(camera_centre(s.drone_pos, params), s.target_pos, s.active, params))
+
+    def draw(i):
+        s = states[i]
+        ax.clear()
+        ax.set_xlim(0, params.arena_size)
+        ax.set_ylim(0, params.arena_size)
+        ax.set_aspect("equal")
+        ax.set_xticks([])
+        ax.set_yticks([])
+        yaw = float(np.degrees(s.drone_yaw))
+        ax.add_patch(Wedge(tuple(s.drone_pos), 13.0, yaw - half_fov, yaw + half_fov, color="gold", alpha=0.3))
+        visible = np.asarray(visible_fn(jax.tree_util.tree_map(jnp.asarray, s)))
+        for j in np.flatnonzero(s.active):
+            p0 = float(s.belief[j, 0])
+            colour = (1.0 - p0, 0.2, p0)
+            ax.add_patch(Circle(tuple(s.target_pos[j]), params.target_radius * 1.5, fill=bool(visible[j]),
+                                color=colour, ec="black" if s.classified[j] else colour, lw=1.5))
+            h = s.target_heading[j]
+            tip = s.target_pos[j] + 1.8 * np.array([np.cos(h), np.sin(h)])
+            ax.plot([s.target_pos[j][0], tip[0]], [s.target_pos[j][1], tip[1]], color="black", lw=1)
+            if s.classified[j] and np.argmax(s.belief[j]) != s.target_class[j]:
+                ax.plot(*s.target_pos[j], marker="x", color="black", markersize=10)
+        ax.plot(*s.drone_pos, marker="o", color="black", markersize=7)
+        n = int(s.active.sum())
+        ax.set_title(f"t = {int(s.time_step) * params.dt:5.1f} s   classified {int((s.classified & s.active).sum())}/{n}")
+
+    anim = FuncAnimation(fig, draw, frames=len(states))
+    if out.suffix == ".mp4":
+        if shutil.which("ffmpeg") is None:
+            raise UsageError("--out .mp4 needs ffmpeg; use a .gif name")
+        anim.save(out, writer=FFMpegWriter(fps=fps))
+    else:
+        anim.save(out, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return len(states)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m jaxclass.render", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--policy", default="handcrafted", help="a built-in name or a run folder")
+    ap.add_argument("--targets", type=int, default=10)
+    ap.add_argument("--dynamics", default="constant_velocity")
+    ap.add_argument("--drone", choices=("first_order", "mpc"), default="first_order")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--max-steps", type=int, default=400)
+    ap.add_argument("--out", type=Path, default=Path("episode.gif"))
+    args = ap.parse_args(argv)
+    try:
+        policies = load_policies(args.policy)
+        if len(policies) != 1:
+            raise UsageError("--policy: give exactly one policy")
+        policy = next(iter(policies.values()))[0]
+        try:
+            params = EnvParams(min_targets=args.targets, max_targets=args.targets, dynamics=args.dynamics,
+                               drone_model="quadrotor" if args.drone == "mpc" else "first_order",
+                               max_steps=args.max_steps)
+        except ValueError as err:
+            raise UsageError(str(err))
+        states = episode_states(policy, params, args.seed)
+        frames = animate(states, params, args.out)
+    except UsageError as err:
+        ap.error(str(err))
+    print(f"wrote {args.out} ({frames} frames, {len(states) - 1} steps)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
