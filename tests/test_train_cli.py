@@ -72,7 +72,7 @@ def _cli(*args):
 @pytest.mark.parametrize("args, needle", [
     (["--no-such-flag"], "unrecognized arguments"),
     (["--num-envs", "0"], "PPOConfig.num_envs must be in [1"),
-    (["--network", "mlp"], "PPOConfig.network must be one of"),
+    (["--network", "transformer"], "PPOConfig.network must be one of"),
     (["--phases", "100:5:2"], "Phase.min_targets must be in [1, max_targets=2]"),
     (["--gamma", "1.5"], "PPOConfig.gamma"),
     (["--resume", "/nonexistent/run"], "--resume"),
