@@ -122,6 +122,9 @@ def classify(
     params: EnvParams,
 ) -> tuple[jnp.ndarray, jnp.ndarray]:
     """Classifier output (M, C) for every target and whether it produced evidence (M,) bool."""
+    if params.pose_library:
+        from jaxclass.sim.pose_library import classify_library
+        return classify_library(drone_pos, drone_yaw, target_pos, target_heading, target_class, active, params)
     c = params.num_classes
     trap = project_trapezoids(drone_pos, drone_yaw, target_pos, target_heading, params)
     visible = line_of_sight(camera_centre(drone_pos, params), target_pos, active, params)

@@ -72,6 +72,7 @@ class EnvParams:
     p_max: float = 0.8  # true-class probability of a perfect view
     outside_penalty: float = 0.1  # evidence factor when the trapezoid leaves the image
     error_rate: float = 0.05  # probability that a detection points to a wrong class
+    pose_library: str = ""  # path of a pose-library .npz: if set, readings come from it (paper §VII-A)
 
     # --- domain randomisation on reset (paper §V-C) -------------------------------------------
     randomize_beliefs: bool = False  # random initial beliefs below b_max (for training)
@@ -116,6 +117,9 @@ class EnvParams:
         _check_float(self, "error_rate", 0.0, 1.0)
         _check_float(self, "outside_penalty", 0.0, 1.0)
         _check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
+        if not isinstance(self.pose_library, str):
+            raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
+                             f"got {self.pose_library!r}")
         if self.dynamics not in DYNAMICS:
             raise ValueError(f"EnvParams.dynamics must be one of {DYNAMICS}, got {self.dynamics!r}")
         if not isinstance(self.social, SocialForceParams):
