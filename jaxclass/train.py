@@ -29,8 +29,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from jaxclass import nets
-from jaxclass.ppo import PRESETS, Phase, PPOConfig, make_trainer
-from jaxclass.ppo import checkpoint
+from jaxclass.ppo import PRESETS, Phase, PPOConfig, checkpoint, make_trainer
 from jaxclass.ppo.sharding import data_mesh, shard_train_state
 from jaxclass.sim import EnvParams, reset, step_batch
 

@@ -2,7 +2,14 @@
 
 from jaxclass.mpc.dynamics import continuous, hover_state, step
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
-from jaxclass.mpc.solver import SolverState, closed_loop, closed_loop_cost, init_solver, mpc_step, solve
+from jaxclass.mpc.solver import (
+           SolverState,
+           closed_loop,
+           closed_loop_cost,
+           init_solver,
+           mpc_step,
+           solve,
+)
 
 __all__ = ["MPCParams", "QuadrotorParams", "SolverState", "closed_loop", "closed_loop_cost", "continuous",
            "hover_state", "init_solver", "mpc_step", "solve", "step"]

@@ -12,10 +12,9 @@ import jax
 import jax.numpy as jnp
 import optax
 
-from jaxclass.mpc.cost import sequence_cost
+from jaxclass.mpc.cost import pose_error, sequence_cost
 from jaxclass.mpc.dynamics import INPUT_DIM, step
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
-
 
 Z_MAX = 2.5
 
@@ -91,6 +90,5 @@ def closed_loop(x0, goal, steps: int, quad: QuadrotorParams = QuadrotorParams(),
 
 def closed_loop_cost(xs, us, goal, quad: QuadrotorParams = QuadrotorParams(), mpc: MPCParams = MPCParams()):
     """Realised stage cost of a closed-loop run (the MPC's own stage terms), for comparisons."""
-    from jaxclass.mpc.cost import pose_error
     e = jax.vmap(pose_error, in_axes=(0, None))(xs, goal)
     return mpc.w_u * jnp.sum(jnp.square(us / jnp.asarray(quad.u_max))) + mpc.w_track * jnp.sum(jnp.square(e))

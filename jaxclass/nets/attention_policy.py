@@ -15,6 +15,7 @@ import jax.numpy as jnp
 
 from jaxclass.nets.attention import multi_head_attention
 from jaxclass.nets.blocks import init_ln_res_ln, ln_res_ln
+from jaxclass.nets.config_checks import check_dims
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.set_encoder import init_sab, sab
@@ -29,10 +30,7 @@ class AttentionConfig:
     log_std_max: float = 1.0
 
     def __post_init__(self):
-        for name in ("num_heads", "head_dim"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 4096:
-                raise ValueError(f"{type(self).__name__}.{name} must be an int in [1, 4096], got {v!r}")
+        check_dims(self, "num_heads", "head_dim")
         if not self.log_std_min <= self.log_std_init <= self.log_std_max:
             raise ValueError(f"{type(self).__name__}.log_std_init must be in [log_std_min, log_std_max] = "
                              f"[{self.log_std_min}, {self.log_std_max}], got {self.log_std_init}")

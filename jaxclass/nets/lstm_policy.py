@@ -13,6 +13,7 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
+from jaxclass.nets.config_checks import check_dims
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.lstm_cell import init_lstm_cell, lstm_cell
@@ -30,10 +31,7 @@ class LSTMConfig:
     log_std_max: float = 1.0
 
     def __post_init__(self):
-        for name in ("enc_dim", "hidden_dim"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 4096:
-                raise ValueError(f"LSTMConfig.{name} must be an int in [1, 4096], got {v!r}")
+        check_dims(self, "enc_dim", "hidden_dim")
 
 
 def reading_order(features: jnp.ndarray, mask: jnp.ndarray) -> tuple[jnp.ndarray, jnp.ndarray]:

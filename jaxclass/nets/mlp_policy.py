@@ -10,6 +10,7 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
+from jaxclass.nets.config_checks import check_dims, check_hidden
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 
@@ -23,11 +24,8 @@ class MLPConfig:
     log_std_max: float = 1.0
 
     def __post_init__(self):
-        if isinstance(self.max_targets, bool) or not isinstance(self.max_targets, int) or self.max_targets < 1:
-            raise ValueError(f"MLPConfig.max_targets must be an int >= 1, got {self.max_targets!r}")
-        if not self.hidden or any(isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= 4096
-                                  for h in self.hidden):
-            raise ValueError(f"MLPConfig.hidden must be a non-empty tuple of ints in [1, 4096], got {self.hidden!r}")
+        check_dims(self, "max_targets", hi=1000)
+        check_hidden(self)
 
 
 def make_mlp(config: MLPConfig):

@@ -11,6 +11,7 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
+from jaxclass.nets.config_checks import check_hidden
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.lstm_policy import CLASSIFIED, REL_POS
@@ -24,10 +25,7 @@ class SingleTargetConfig:
     log_std_max: float = 1.0
 
     def __post_init__(self):
-        if not self.hidden or any(isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= 4096
-                                  for h in self.hidden):
-            raise ValueError(f"SingleTargetConfig.hidden must be a non-empty tuple of ints in [1, 4096], "
-                             f"got {self.hidden!r}")
+        check_hidden(self)
 
 
 def nearest_unclassified(features: jnp.ndarray, mask: jnp.ndarray) -> tuple[jnp.ndarray, jnp.ndarray]:

@@ -21,6 +21,7 @@ import jax.numpy as jnp
 from jaxclass.sim.camera import camera_centre, in_image, project
 from jaxclass.sim.occlusion import line_of_sight
 from jaxclass.sim.params import EnvParams
+from jaxclass.sim.pose_library import classify_library
 
 
 @chex.dataclass
@@ -123,7 +124,6 @@ def classify(
 ) -> tuple[jnp.ndarray, jnp.ndarray]:
     """Classifier output (M, C) for every target and whether it produced evidence (M,) bool."""
     if params.pose_library:
-        from jaxclass.sim.pose_library import classify_library
         return classify_library(drone_pos, drone_yaw, target_pos, target_heading, target_class, active, params)
     c = params.num_classes
     trap = project_trapezoids(drone_pos, drone_yaw, target_pos, target_heading, params)

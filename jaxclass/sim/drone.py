@@ -10,6 +10,8 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
+from jaxclass.mpc.dynamics import step as quad_step
+from jaxclass.mpc.solver import SolverState, mpc_step
 from jaxclass.sim.params import EnvParams
 
 
@@ -61,9 +63,6 @@ def fly_quadrotor(quad_state: jnp.ndarray, mpc_z: jnp.ndarray, pos: jnp.ndarray,
     v_max (docs/mpc.md). `dt / tau_l` MPC steps. Returns new (quad_state, mpc_z, planar
     position, yaw, planar velocity); the planar position is kept inside the arena.
     """
-    from jaxclass.mpc.dynamics import step as quad_step
-    from jaxclass.mpc.solver import SolverState, mpc_step
-
     d_body, dyaw = viewpoint_displacement(action, params)
     lookahead = params.mpc.horizon * params.quad.tau_l / params.dt
     target = jnp.clip(pos + lookahead * rotate(d_body, yaw), 0.0, params.arena_size)

@@ -12,7 +12,12 @@ import jax.numpy as jnp
 
 from jaxclass.sim.classifier import ClassifierNoise, classify, draw_noise
 from jaxclass.sim.conflation import conflate
-from jaxclass.sim.drone import fly_quadrotor, move_drone, sanitize_action, viewpoint_displacement
+from jaxclass.sim.drone import (
+    fly_quadrotor,
+    move_drone,
+    sanitize_action,
+    viewpoint_displacement,
+)
 from jaxclass.sim.observation import observe
 from jaxclass.sim.params import EnvParams
 from jaxclass.sim.randomize import reset_state

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import jax.numpy as jnp
 
-from jaxclass.sim.collisions import physics_substep
+from jaxclass.sim.collisions import physics_substep, separate
 from jaxclass.sim.params import EnvParams
+from jaxclass.sim.randomize import goals_from_uniforms
+from jaxclass.sim.social_forces import reached, social_step
 
 
 def heading_of(vel: jnp.ndarray, previous: jnp.ndarray) -> jnp.ndarray:
@@ -52,10 +54,6 @@ def move_walkers(
     forces, then walls and overlap resolved as for constant velocity (a safety net: the forces
     keep walkers apart). A walker within goal_radius of its goal gets a new one from `goal_u`.
     Returns (pos, vel, heading, goal)."""
-    from jaxclass.sim.collisions import separate
-    from jaxclass.sim.randomize import goals_from_uniforms
-    from jaxclass.sim.social_forces import reached, social_step
-
     walking = active & ~static
     sub_dt = params.dt / params.physics_substeps
     lo, hi = params.target_radius, params.arena_size - params.target_radius

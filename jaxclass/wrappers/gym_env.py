@@ -28,10 +28,9 @@ def observation_space(params: EnvParams) -> gym.spaces.Box:
     return gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
 
 
-def info_dict(info, index=None) -> dict:
-    pick = (lambda v: v) if index is None else (lambda v: v[index])
-    return {k: pick(np.asarray(v)).item() if np.ndim(pick(np.asarray(v))) == 0 else pick(np.asarray(v))
-            for k, v in info.items() if k != "final_obs"}
+def info_dict(info) -> dict:
+    """Host copy of a single episode's step info (scalars as Python numbers), without final_obs."""
+    return {k: np.asarray(v).item() for k, v in info.items() if k != "final_obs"}
 
 
 class GymEnv(gym.Env):
