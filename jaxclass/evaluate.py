@@ -25,7 +25,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from jaxclass import nets
-from jaxclass.policies import handcrafted, random_policy
+from jaxclass.policies import Sequential, handcrafted, network_on_target, random_policy
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
 
@@ -52,11 +52,19 @@ def load_policies(spec: str) -> dict:
         saved = pickle.loads(path.read_bytes())
         if saved["network"] == "mlp":
             raise UsageError(f"--policy: {name!r} is a flat mlp policy, tied to its training target count")
-        _, apply = nets.make(saved["network"])
-        seeds = jax.tree_util.tree_leaves(saved["params"])[0].shape[0]
-        out[Path(name).name] = [_network_policy(apply, jax.tree_util.tree_map(lambda x, i=i: jnp.asarray(x[i]),
-                                                                                saved["params"])) for i in range(seeds)]
+        out[Path(name).name] = network_policies(saved["network"], saved["params"])
     return out
+
+
+def network_policies(network: str, stacked_params) -> list:
+    """One policy per training seed (leading axis of every leaf). A single-target network is run
+    with the sequential extension (paper §VI-A); the others see all targets."""
+    _, apply = nets.make(network)
+    seeds = jax.tree_util.tree_leaves(stacked_params)[0].shape[0]
+    per_seed = [jax.tree_util.tree_map(lambda x, i=i: jnp.asarray(x[i]), stacked_params) for i in range(seeds)]
+    if network == "single_target":
+        return [Sequential(network_on_target(apply, p), "single_target") for p in per_seed]
+    return [_network_policy(apply, p) for p in per_seed]
 
 
 def _network_policy(apply, params):

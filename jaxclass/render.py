@@ -18,6 +18,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from jaxclass.evaluate import UsageError, load_policies
+from jaxclass.policies.sequential import as_stateful
 from jaxclass.sim import EnvParams, reset, transition
 from jaxclass.sim.camera import camera_centre
 from jaxclass.sim.classifier import draw_noise
@@ -30,17 +31,20 @@ def episode_states(policy, params: EnvParams, seed: int) -> list:
     key = jax.random.PRNGKey(seed)
     k_reset, key = jax.random.split(key)
     obs, state = reset(k_reset, params)
+    init, act = as_stateful(policy)
+    memory = init(obs, state, params)
 
     @jax.jit
-    def one(state, obs, k):
+    def one(state, obs, memory, k):
         k_act, k_noise = jax.random.split(k)
-        nxt, _, term, trunc, _ = transition(state, policy(k_act, obs, state, params), draw_noise(k_noise, params), params)
-        return nxt, observe(nxt, params), term | trunc
+        action, memory = act(k_act, obs, state, params, memory)
+        nxt, _, term, trunc, _ = transition(state, action, draw_noise(k_noise, params), params)
+        return nxt, observe(nxt, params), memory, term | trunc
 
     states = [jax.tree_util.tree_map(np.asarray, state)]
     for _ in range(params.max_steps):
         key, k = jax.random.split(key)
-        state, obs, done = one(state, obs, k)
+        state, obs, memory, done = one(state, obs, memory, k)
         states.append(jax.tree_util.tree_map(np.asarray, state))
         if bool(done):
             break

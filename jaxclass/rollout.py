@@ -12,11 +12,12 @@ from typing import Callable
 import jax
 import jax.numpy as jnp
 
+from jaxclass.policies.sequential import as_stateful
 from jaxclass.sim import EnvParams, reset, transition
 from jaxclass.sim.classifier import draw_noise
 from jaxclass.sim.observation import observe
 
-Policy = Callable  # (key, obs, state, params) -> action (3,)
+Policy = Callable  # (key, obs, state, params) -> action (3,), or a stateful one (jaxclass.policies.sequential)
 
 
 @functools.partial(jax.jit, static_argnums=(1, 2, 3, 4))
@@ -31,14 +32,16 @@ def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes
     end), and `initial_target_pos` (num_episodes, M, 2) to check that methods share episodes.
     """
 
+    init, act = as_stateful(policy)
+
     def one(k):
         k_reset, k_run = jax.random.split(k)
         obs, state = reset(k_reset, params)
 
         def body(carry, k_step):
-            state, obs, done, stats = carry
+            state, obs, done, stats, memory = carry
             k_act, k_noise = jax.random.split(k_step)
-            action = policy(k_act, obs, state, params)
+            action, memory = act(k_act, obs, state, params, memory)
             nxt, r, term, trunc, info = transition(state, action, draw_noise(k_noise, params), params)
             keep = lambda old, new: jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), old, new)
             new_stats = {
@@ -55,7 +58,7 @@ def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes
             step_out = None
             if series:
                 step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]))
-            return (state, observe(state, params), done | term | trunc, stats), step_out
+            return (state, observe(state, params), done | term | trunc, stats, memory), step_out
 
         stats0 = {
             "num_targets": jnp.sum(state.active).astype(jnp.int32),
@@ -66,8 +69,8 @@ def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes
             "terminated": jnp.bool_(False),
             "max_simultaneous": jnp.int32(0),
         }
-        carry = (state, obs, jnp.bool_(False), stats0)
-        (_, _, _, stats), per_step = jax.lax.scan(body, carry, jax.random.split(k_run, params.max_steps))
+        carry = (state, obs, jnp.bool_(False), stats0, init(obs, state, params))
+        (_, _, _, stats, _), per_step = jax.lax.scan(body, carry, jax.random.split(k_run, params.max_steps))
         if series:
             stats = dict(stats, classified_series=per_step[0], observed_series=per_step[1],
                          initial_target_pos=state.target_pos)

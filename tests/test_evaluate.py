@@ -69,3 +69,23 @@ def test_run_folder_without_policy_exits_2(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         evaluate.main(["--policy", str(tmp_path), "--targets", "1"])
     assert e.value.code == 2 and "no policy.pkl" in capsys.readouterr().err
+
+
+def test_single_target_network_runs_sequentially():
+    """A single_target run is wrapped in the sequential extension; its action equals the network's
+    on the committed target's features alone."""
+    from jaxclass import nets
+    from jaxclass.policies import Sequential
+    from jaxclass.sim import reset
+
+    init, apply = nets.make("single_target")
+    p = EnvParams(min_targets=4, max_targets=4)
+    params = init(jax.random.PRNGKey(0), p.obs_dim)
+    stacked = jax.tree_util.tree_map(lambda x: x[None], params)
+    [pol] = evaluate.network_policies("single_target", stacked)
+    assert isinstance(pol, Sequential)
+    obs, state = reset(jax.random.PRNGKey(1), p)
+    a, j = pol(jax.random.PRNGKey(2), obs, state, p, jax.numpy.int32(3))
+    assert int(j) == 3
+    mean, _, _ = apply.apply_one(params, obs.features[3])
+    np.testing.assert_allclose(np.asarray(a), np.clip(np.asarray(mean), -1, 1), rtol=1e-5, atol=1e-6)

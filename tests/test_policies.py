@@ -5,7 +5,7 @@ import numpy as np
 
 from conftest import make_state
 from jaxclass.demo import main as demo_main
-from jaxclass.policies import handcrafted, random_policy
+from jaxclass.policies import fly_to_viewpoint, handcrafted, make_handcrafted, random_policy
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams, step
 from jaxclass.sim.observation import observe
@@ -17,9 +17,10 @@ def test_handcrafted_classifies_a_lone_static_target():
     s = make_state(P, drone_pos=(5.0, 5.0), drone_yaw=2.0, targets=[{"pos": (30.0, 20.0), "heading": 1.0}])
     jstep = jax.jit(step)
     key = jax.random.PRNGKey(0)
+    memory = handcrafted.init(observe(s, P), s, P)
     for t in range(P.max_steps):
         key, k_pol, k_step = jax.random.split(key, 3)
-        a = handcrafted(k_pol, observe(s, P), s, P)
+        a, memory = handcrafted(k_pol, observe(s, P), s, P, memory)
         assert np.all(np.abs(np.asarray(a)) <= 1.0)
         _, s, _, term, trunc, info = jstep(k_step, s, a, P)
         if bool(term):
@@ -54,3 +55,39 @@ def test_demo_rejects_bad_targets(capsys):
         demo_main(["--targets", "0"])
     assert e.value.code == 2
     assert "max_targets" in capsys.readouterr().err
+
+
+def test_sequential_keeps_its_target_until_classified():
+    """A nearer unclassified target does not steal the drone; once its target is classified it
+    moves on to the nearest one left, and with none left it stays."""
+    s = make_state(P, drone_pos=(10.0, 10.0), targets=[{"pos": (20.0, 10.0)}, {"pos": (30.0, 10.0)},
+                                                       {"pos": (11.0, 12.0)}])
+    obs = observe(s, P)
+    k = jax.random.PRNGKey(0)
+    a, j = handcrafted(k, obs, s, P, handcrafted.init(obs, s, P))
+    assert int(j) == 2  # nearest first
+    np.testing.assert_allclose(np.asarray(a), np.asarray(fly_to_viewpoint(s, P, 2)))
+    _, j = handcrafted(k, obs, s, P, jax.numpy.int32(1))
+    assert int(j) == 1  # committed to target 1 although target 2 is nearer
+    s2 = s.replace(classified=s.classified.at[1].set(True))
+    _, j = handcrafted(k, obs, s2, P, jax.numpy.int32(1))
+    assert int(j) == 2
+    s3 = s.replace(classified=s.active)
+    a, j = handcrafted(k, obs, s3, P, jax.numpy.int32(1))
+    assert int(j) == -1 and np.all(np.asarray(a) == 0.0)
+
+
+def test_sequential_differs_from_greedy_in_episodes():
+    """Commitment is real: against a memoryless nearest-target rule the episodes differ."""
+    greedy = lambda k, o, s, p: fly_to_viewpoint(s, p, jax.numpy.argmin(jax.numpy.where(
+        s.active & ~s.classified, jax.numpy.sum((s.target_pos - s.drone_pos) ** 2, -1), jax.numpy.inf)), 2.0)
+    p = EnvParams(min_targets=8, max_targets=8, max_steps=150)
+    a = run_episodes(jax.random.PRNGKey(3), handcrafted, p, 16)
+    b = run_episodes(jax.random.PRNGKey(3), greedy, p, 16)
+    assert not np.array_equal(np.asarray(a["episode_return"]), np.asarray(b["episode_return"]))
+
+
+def test_make_handcrafted_rejects_bad_distance():
+    import pytest
+    with pytest.raises(ValueError, match="distance must be in"):
+        make_handcrafted(-1.0)

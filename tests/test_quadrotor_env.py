@@ -1,13 +1,12 @@
 """The simulator with the MPC-flown quadrotor (EnvParams.drone_model = "quadrotor")."""
 
-import functools
 
 import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from jaxclass.policies import handcrafted
+from jaxclass.policies import make_handcrafted
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams, reset, step_batch
 
@@ -37,7 +36,7 @@ def test_quadrotor_rollout_is_finite_and_inside_the_arena():
 
 
 def test_same_policy_flies_both_drones_and_loses_little():
-    policy = functools.partial(handcrafted, distance=3.0)
+    policy = make_handcrafted(3.0)
     key = jax.random.PRNGKey(0)
     frac = {}
     for model in ("first_order", "quadrotor"):

@@ -1,5 +1,8 @@
-"""Policies that are not learned networks: `policy(key, obs, state, params) -> action`."""
+"""Policies that are not learned networks: `policy(key, obs, state, params) -> action`, or with
+memory (`Sequential`: `init` + `(key, obs, state, params, carry) -> (action, carry)`)."""
 
-from jaxclass.policies.handcrafted import handcrafted, random_policy
+from jaxclass.policies.handcrafted import fly_to_viewpoint, handcrafted, make_handcrafted, random_policy
+from jaxclass.policies.sequential import Sequential, as_stateful, nearest_todo, network_on_target
 
-__all__ = ["handcrafted", "random_policy"]
+__all__ = ["Sequential", "as_stateful", "fly_to_viewpoint", "handcrafted", "make_handcrafted", "nearest_todo",
+           "network_on_target", "random_policy"]
