@@ -27,7 +27,7 @@ from jaxclass.sim.pose_library import classify_library
 @chex.dataclass
 class ClassifierNoise:
     """Per-target random draws of one step: a reading is wrong if `u < error_rate`; `goal_u`
-    places new social-force goals (None with constant-velocity dynamics)."""
+    places new walker goals (None with constant-velocity dynamics)."""
 
     u: chex.Array  # (M,) float in [0, 1)
     goal_u: chex.Array | None = None  # (M, 2) float in [0, 1)
@@ -48,7 +48,7 @@ def draw_noise(key: jax.Array, params: EnvParams) -> ClassifierNoise:
     """One uniform per slot. With JAX's partitionable threefry (the default), element i of a
     1-D draw does not depend on the length, so padding changes no active target's draw."""
     u = jax.random.uniform(key, (params.max_targets,))
-    if params.dynamics != "social_forces":
+    if not params.has_goals:
         return ClassifierNoise(u=u)
     return ClassifierNoise(u=u, goal_u=jax.random.uniform(jax.random.fold_in(key, 1), (params.max_targets, 2)))
 

@@ -48,7 +48,7 @@ def transition(
     else:
         drone_pos, drone_yaw, drone_vel = move_drone(state.drone_pos, state.drone_yaw, a, params)
         quad_state, mpc_z = state.quad_state, state.mpc_z
-    if params.dynamics == "social_forces":
+    if params.has_goals:
         pos, vel, heading, goal = move_walkers(
             state.target_pos, state.target_vel, state.target_heading, state.target_goal, state.target_desired_speed,
             state.target_static, state.active, noise.goal_u, params)

@@ -13,10 +13,11 @@ import math
 import jax
 
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
+from jaxclass.sim.goal_walkers import GoalWalkerParams
 from jaxclass.sim.social_forces import SocialForceParams
 
 DRONE_MODELS = ("first_order", "quadrotor")
-DYNAMICS = ("constant_velocity", "social_forces")
+DYNAMICS = ("constant_velocity", "social_forces", "goal_walkers")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,8 +49,9 @@ class EnvParams:
     static_fraction: float = 0.2  # probability that a target is static (paper §V-C)
     physics_substeps: int = 2  # collision substeps per dt (no tunnelling, see docs/api.md)
     separation_iters: int = 1  # Jacobi passes that push overlapping targets apart
-    dynamics: str = "constant_velocity"  # or "social_forces": walkers to random goals (docs/dynamics.md)
+    dynamics: str = "constant_velocity"  # or "social_forces" / "goal_walkers": walkers to random goals (docs/dynamics.md)
     social: SocialForceParams = SocialForceParams()
+    walkers: GoalWalkerParams = GoalWalkerParams()
 
     # --- drone ---------------------------------------------------------------------------------
     v_max: float = 2.0  # m/s per horizontal axis (paper §V-B)
@@ -124,6 +126,8 @@ class EnvParams:
             raise ValueError(f"EnvParams.dynamics must be one of {DYNAMICS}, got {self.dynamics!r}")
         if not isinstance(self.social, SocialForceParams):
             raise ValueError("EnvParams.social must be a SocialForceParams")
+        if not isinstance(self.walkers, GoalWalkerParams):
+            raise ValueError("EnvParams.walkers must be a GoalWalkerParams")
         if self.drone_model not in DRONE_MODELS:
             raise ValueError(f"EnvParams.drone_model must be one of {DRONE_MODELS}, got {self.drone_model!r}")
         if not isinstance(self.quad, QuadrotorParams) or not isinstance(self.mpc, MPCParams):
@@ -150,6 +154,11 @@ class EnvParams:
     @property
     def placement_cells_per_side(self) -> int:
         return int(self.arena_size // self.placement_cell)
+
+    @property
+    def has_goals(self) -> bool:
+        """Whether targets walk to goals (and draw new ones in the step)."""
+        return self.dynamics != "constant_velocity"
 
     @property
     def max_step_m(self) -> float:

@@ -99,8 +99,8 @@ def goals_from_uniforms(u: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
 
 
 def sample_goals(key: jax.Array, params: EnvParams) -> jnp.ndarray:
-    """(max_targets, 2) first social-force goals; zeros (and no draw) for constant velocity."""
-    if params.dynamics != "social_forces":
+    """(max_targets, 2) first goals of walkers; zeros (and no draw) for constant velocity."""
+    if not params.has_goals:
         return jnp.zeros((params.max_targets, 2), jnp.float32)
     return goals_from_uniforms(jax.random.uniform(key, (params.max_targets, 2)), params)
 

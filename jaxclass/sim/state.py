@@ -20,8 +20,8 @@ class EnvState:
     target_heading: chex.Array  # (M,) rad, direction the class marks face
     target_static: chex.Array  # (M,) bool, static targets never move (fixed obstacles)
     target_class: chex.Array  # (M,) int32 ground truth in [0, C)
-    target_goal: chex.Array  # (M, 2) m, social-force goal (unused with constant velocity)
-    target_desired_speed: chex.Array  # (M,) m/s, social-force desired speed (0 for static targets)
+    target_goal: chex.Array  # (M, 2) m, walker goal (unused with constant velocity)
+    target_desired_speed: chex.Array  # (M,) m/s, walkers' desired speed (0 for static targets)
     active: chex.Array  # (M,) bool, real targets
     belief: chex.Array  # (M, C) class beliefs, rows sum to 1
     classified: chex.Array  # (M,) bool, sticky: max(belief) > b_max was reached

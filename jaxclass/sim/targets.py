@@ -12,6 +12,7 @@ import jax.numpy as jnp
 from jaxclass.sim.collisions import physics_substep, separate
 from jaxclass.sim.params import EnvParams
 from jaxclass.sim.randomize import goals_from_uniforms
+from jaxclass.sim import goal_walkers
 from jaxclass.sim.social_forces import reached, social_step
 
 
@@ -50,17 +51,24 @@ def move_walkers(
     goal_u: jnp.ndarray,
     params: EnvParams,
 ):
-    """Social-force walkers over dt (docs/dynamics.md): `physics_substeps` Euler substeps of the
-    forces, then walls and overlap resolved as for constant velocity (a safety net: the forces
+    """Walkers to random goals over dt (docs/dynamics.md): `physics_substeps` substeps of social
+    forces (`EnvParams.dynamics="social_forces"`) or of the goal walkers' velocity choice
+    ("goal_walkers"), each followed by walls and overlap resolved as for constant velocity (a safety net: the forces
     keep walkers apart). A walker within goal_radius of its goal gets a new one from `goal_u`.
     Returns (pos, vel, heading, goal)."""
     walking = active & ~static
     sub_dt = params.dt / params.physics_substeps
     lo, hi = params.target_radius, params.arena_size - params.target_radius
     for _ in range(params.physics_substeps):
-        pos, vel = social_step(pos, vel, goal, desired_speed, walking, sub_dt, params.arena_size, params.social)
+        if params.dynamics == "goal_walkers":
+            pos, vel = goal_walkers.walker_step(pos, vel, goal, desired_speed, walking, active, sub_dt,
+                                                params.target_radius, params.walkers)
+        else:
+            pos, vel = social_step(pos, vel, goal, desired_speed, walking, sub_dt, params.arena_size, params.social)
         clipped = jnp.clip(pos, lo, hi)
         vel = jnp.where(clipped != pos, 0.0, vel)  # pressed against a wall: stop that component
         pos = separate(clipped, static, active, params)
-    goal = jnp.where((walking & reached(pos, goal, params.social))[:, None], goals_from_uniforms(goal_u, params), goal)
+    arrived = goal_walkers.reached(pos, goal, params.walkers) if params.dynamics == "goal_walkers" \
+        else reached(pos, goal, params.social)
+    goal = jnp.where((walking & arrived)[:, None], goals_from_uniforms(goal_u, params), goal)
     return pos, vel, heading_of(vel, heading), goal
