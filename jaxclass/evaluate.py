@@ -4,7 +4,8 @@
         --episodes 50 --dynamics constant_velocity,social_forces --drone first_order --out eval/
 
 For every cell (dynamics x target count) all methods fly the same episodes (the same keys).
-A trained policy is a run folder of `python -m jaxclass.train` (its policy.pkl); it acts with
+A trained policy is a shipped one (`jaxclass.pretrained`: attention, deepsets, lstm,
+single_target) or a run folder of `python -m jaxclass.train` (its policy.pkl); it acts with
 the mean of its Gaussian, and each training seed is evaluated on its own (mean and standard
 deviation across seeds; standard error across episodes). Metrics: % of targets classified at
 `--time-s` (75 s), % misclassified at the end, targets classified over time, unclassified
@@ -24,7 +25,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from jaxclass import nets
+from jaxclass import nets, pretrained
 from jaxclass.policies import Sequential, handcrafted, network_on_target, random_policy
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
@@ -44,9 +45,14 @@ def load_policies(spec: str) -> dict:
         if name in BUILTIN:
             out[name] = [BUILTIN[name]]
             continue
+        if name in pretrained.available():
+            network, params, _ = pretrained.load(name)
+            out[name] = network_policies(network, params)
+            continue
         path = Path(name) / "policy.pkl"
         if not Path(name).is_dir():
-            raise UsageError(f"--policy: {name!r} is neither a built-in ({', '.join(BUILTIN)}) nor a run folder")
+            raise UsageError(f"--policy: {name!r} is neither a built-in ({', '.join(BUILTIN)}), a shipped policy "
+                             f"({', '.join(pretrained.available()) or 'none'}) nor a run folder")
         if not path.exists():
             raise UsageError(f"--policy: {name!r} has no policy.pkl (train it to the end, or it is not a run folder)")
         saved = pickle.loads(path.read_bytes())
@@ -129,6 +135,25 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
     return results
 
 
+GRID_KEYS = ("targets", "dynamics", "drone", "episodes", "seed", "time_s")
+
+
+def merge_results(parts: list[dict]) -> dict:
+    """One result from evaluations of different methods on the same grid (same episodes: equal
+    targets, dynamics, drone, episodes, seed and time)."""
+    merged = {k: parts[0][k] for k in GRID_KEYS}
+    merged["methods"] = {}
+    for part in parts:
+        for k in GRID_KEYS:
+            if part[k] != merged[k]:
+                raise UsageError(f"--merge: results differ in {k} ({part[k]!r} vs {merged[k]!r}): not the same episodes")
+        for name, cells in part["methods"].items():
+            if name in merged["methods"]:
+                raise UsageError(f"--merge: method {name!r} appears twice")
+            merged["methods"][name] = cells
+    return merged
+
+
 def write_outputs(results: dict, out: Path) -> None:
     import matplotlib
 
@@ -195,7 +220,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--time-s", type=float, default=75.0, help="time at which the classified share is read (s)")
     ap.add_argument("--out", type=Path, default=Path("eval"))
+    ap.add_argument("--merge", help="instead of evaluating, merge the results.json of these output folders "
+                                    "(comma-separated; same grid and seed) into --out")
     args = ap.parse_args(argv)
+    if args.merge:
+        try:
+            parts = []
+            for d in [Path(d) for d in args.merge.split(",") if d]:
+                if not (d / "results.json").exists():
+                    raise UsageError(f"--merge: {d} has no results.json")
+                parts.append(json.loads((d / "results.json").read_text()))
+            results = merge_results(parts)
+        except UsageError as err:
+            ap.error(str(err))
+        write_outputs(results, args.out)
+        print(f"merged {len(parts)} results into {args.out}/results.json, results.md and figures")
+        return 0
     try:
         if args.episodes < 1:
             raise UsageError(f"--episodes must be >= 1, got {args.episodes}")

@@ -89,3 +89,19 @@ def test_single_target_network_runs_sequentially():
     assert int(j) == 3
     mean, _, _ = apply.apply_one(params, obs.features[3])
     np.testing.assert_allclose(np.asarray(a), np.clip(np.asarray(mean), -1, 1), rtol=1e-5, atol=1e-6)
+
+
+def test_merge_joins_methods_of_the_same_grid_and_refuses_others(tmp_path, capsys):
+    args = ["--targets", "1", "--episodes", "2", "--dynamics", "constant_velocity", "--time-s", "5"]
+    assert evaluate.main(["--policy", "random", "--out", str(tmp_path / "a")] + args) == 0
+    assert evaluate.main(["--policy", "handcrafted", "--out", str(tmp_path / "b")] + args) == 0
+    assert evaluate.main(["--merge", f"{tmp_path / 'a'},{tmp_path / 'b'}", "--out", str(tmp_path / "m")]) == 0
+    m = json.loads((tmp_path / "m" / "results.json").read_text())
+    a = json.loads((tmp_path / "a" / "results.json").read_text())
+    assert set(m["methods"]) == {"random", "handcrafted"}
+    assert m["methods"]["random"] == a["methods"]["random"]
+    assert "| handcrafted |" in (tmp_path / "m" / "results.md").read_text()
+    assert evaluate.main(["--policy", "random", "--seed", "1", "--out", str(tmp_path / "c")] + args) == 0
+    with pytest.raises(SystemExit) as e:
+        evaluate.main(["--merge", f"{tmp_path / 'a'},{tmp_path / 'c'}", "--out", str(tmp_path / "n")])
+    assert e.value.code == 2 and "differ in seed" in capsys.readouterr().err

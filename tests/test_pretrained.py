@@ -1,0 +1,55 @@
+"""Shipped policies: files round-trip, mismatches fail loudly, and each still does its job."""
+
+import json
+
+import jax
+import numpy as np
+import pytest
+
+from jaxclass import nets, pretrained
+from jaxclass.evaluate import load_policies
+from jaxclass.rollout import run_episodes
+from jaxclass.sim import EnvParams
+
+# % of targets classified by the end (75 s) on the fixed episodes below, a little under what each
+# shipped policy reaches today (docs/results.md); a change that breaks a policy or the simulator
+# under it drops below.
+THRESHOLDS = {"attention": None, "deepsets": None, "lstm": None, "single_target": None}
+EPISODES = EnvParams(min_targets=5, max_targets=5)
+
+
+def test_save_load_round_trip(tmp_path):
+    init, apply = nets.make("deepsets")
+    params = jax.tree_util.tree_map(lambda x: np.stack([x, x + 1]), init(jax.random.PRNGKey(0), 9))
+    pretrained.save("x", "deepsets", params, {"obs_dim": 9, "note": "test"}, tmp_path)
+    network, loaded, meta = pretrained.load("x", tmp_path)
+    assert network == "deepsets" and meta["note"] == "test"
+    jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
+    assert not list(tmp_path.glob(".*tmp"))
+
+
+def test_load_refuses_parameters_of_another_shape(tmp_path):
+    init, _ = nets.make("deepsets")
+    params = jax.tree_util.tree_map(lambda x: x[None], init(jax.random.PRNGKey(0), 9))
+    pretrained.save("x", "deepsets", params, {"obs_dim": 9}, tmp_path)
+    meta = json.loads((tmp_path / "x.json").read_text())
+    (tmp_path / "x.json").write_text(json.dumps(dict(meta, obs_dim=7)))
+    with pytest.raises(ValueError, match="has shape"):
+        pretrained.load("x", tmp_path)
+    with pytest.raises(FileNotFoundError, match="no shipped policy 'nosuch'"):
+        pretrained.load("nosuch", tmp_path)
+
+
+def test_every_shipped_policy_has_a_threshold():
+    assert set(pretrained.available()) <= {k for k, v in THRESHOLDS.items() if v is not None}
+
+
+@pytest.mark.parametrize("name", pretrained.available())
+def test_shipped_policy_still_classifies(name):
+    [policy] = load_policies(name)[name][:1]
+    s = run_episodes(jax.random.PRNGKey(2026), policy, EPISODES, 24)
+    pct = 100.0 * float(np.sum(s["num_classified"]) / np.sum(s["num_targets"]))
+    wrong = 100.0 * float(np.sum(s["num_misclassified"]) / np.sum(s["num_targets"]))
+    print(f"{name}: {pct:.1f}% classified, {wrong:.1f}% wrong")
+    assert pct >= THRESHOLDS[name], f"{name}: {pct:.1f}% classified, below {THRESHOLDS[name]}%"
+    assert wrong < 5.0
