@@ -43,7 +43,10 @@ def main(argv=None) -> int:
     meta = {"obs_dim": saved["obs_dim"], "config": config, "env_steps": rows[-1]["total_env_steps"],
             "updates": len(rows), "train_wall_s": round(wall, 1), "machine": describe(),
             "platform": platform.platform(), "command": args.command, "note": args.note,
-            "last_10pct_updates": last}
+            "last_10pct_updates": last,
+            # learning curve, one row per update: env steps, mean return and classified fraction of
+            # the episodes that ended in it (None where none did)
+            "curve": [[r["total_env_steps"], r.get("episode_return"), r.get("classified_fraction")] for r in rows]}
     pretrained.save(args.name, saved["network"], jax.tree_util.tree_map(np.asarray, saved["params"]), meta)
     size = os.path.getsize(pretrained.HERE / f"{args.name}.npz")
     print(f"wrote jaxclass/pretrained/{args.name}.npz ({size / 1024:.0f} KiB) and .json: {saved['network']}, "

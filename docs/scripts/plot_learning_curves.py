@@ -1,0 +1,53 @@
+"""Learning curves of the shipped policies (from their .json): docs/results/learning_curves.png."""
+
+import json
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def smooth(y, k=15):
+    y = np.array([np.nan if v is None else v for v in y], float)
+    out = np.full_like(y, np.nan)
+    for i in range(len(y)):
+        w = y[max(0, i - k + 1):i + 1]
+        if np.isfinite(w).any():
+            out[i] = np.nanmean(w)
+    return out
+
+
+def main() -> int:
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
+    for path in sorted((ROOT / "jaxclass" / "pretrained").glob("*.json")):
+        meta = json.loads(path.read_text())
+        curve = meta["curve"]
+        steps = np.array([c[0] for c in curve]) / 1e6
+        for ax, i in zip(axes, (1, 2)):
+            ax.plot(steps, smooth([c[i] for c in curve]) * (100 if i == 2 else 1), label=path.stem)
+        ends = np.cumsum([p["steps"] for p in meta["config"]["phases"]])[:-1] / 1e6
+        for e in ends:
+            for ax in axes:
+                ax.axvline(e, color="grey", ls=":", lw=1)
+    axes[0].set_ylabel("episode return (training episodes)")
+    axes[1].set_ylabel("% classified (training episodes)")
+    for ax in axes:
+        ax.set_xlabel("env steps (millions)")
+        ax.grid(alpha=0.3)
+    axes[1].legend()
+    fig.suptitle("training curves (moving mean over 15 updates; dotted: start of the 1-6 target fine-tuning)")
+    out = ROOT / "docs" / "results" / "learning_curves.png"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=90)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The evaluations behind docs/results.md (paper §VI, Fig. 5), on the shipped policies.
+# Every method flies the same episodes (same --seed); about 25 minutes on 2 CPU cores.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+OUT=docs/results
+M=attention,deepsets,lstm,single_target,handcrafted,random
+# % classified at 75 s for 1-40 targets, simultaneous observations and classification speed at
+# 30 targets; constant velocity (seen in training) and social forces (unseen); first-order drone
+python -m jaxclass.evaluate --policy "$M" --episodes 50 --out "$OUT/first_order"
+# the same at 30 targets with the MPC-flown quadrotor, and the goal-seeking walkers (also unseen)
+python -m jaxclass.evaluate --policy "$M" --episodes 50 --targets 30 --drone mpc --out "$OUT/mpc"
+python -m jaxclass.evaluate --policy "$M" --episodes 50 --targets 10,30 --dynamics goal_walkers --out "$OUT/goal_walkers"
+python docs/scripts/plot_learning_curves.py
