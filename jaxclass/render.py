@@ -51,8 +51,10 @@ def episode_states(policy, params: EnvParams, seed: int) -> list:
     return states
 
 
-def animate(states: list, params: EnvParams, out: Path, fps: int = 8) -> int:
-    """Write the animation; returns the number of frames."""
+def animate(states: list, params: EnvParams, out: Path, fps: int = 8, stride: int = 1, dpi: int = 100) -> int:
+    """Write the animation of every `stride`-th state (the last one always included) at `dpi`;
+    returns the number of frames."""
+    states = states[::stride] + ([states[-1]] if (len(states) - 1) % stride else [])
     import matplotlib
 
     matplotlib.use("Agg")
@@ -93,24 +95,30 @@ def animate(states: list, params: EnvParams, out: Path, fps: int = 8) -> int:
     if out.suffix == ".mp4":
         if shutil.which("ffmpeg") is None:
             raise UsageError("--out .mp4 needs ffmpeg; use a .gif name")
-        anim.save(out, writer=FFMpegWriter(fps=fps))
+        anim.save(out, writer=FFMpegWriter(fps=fps), dpi=dpi)
     else:
-        anim.save(out, writer=PillowWriter(fps=fps))
+        anim.save(out, writer=PillowWriter(fps=fps), dpi=dpi)
     plt.close(fig)
     return len(states)
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m jaxclass.render", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", default="handcrafted", help="a built-in name or a run folder")
+    ap.add_argument("--policy", default="handcrafted", help="a built-in or shipped name, or a run folder")
     ap.add_argument("--targets", type=int, default=10)
     ap.add_argument("--dynamics", default="constant_velocity")
     ap.add_argument("--drone", choices=("first_order", "mpc"), default="first_order")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--max-steps", type=int, default=400)
     ap.add_argument("--out", type=Path, default=Path("episode.gif"))
+    ap.add_argument("--stride", type=int, default=1, help="draw every N-th step (smaller files)")
+    ap.add_argument("--fps", type=int, default=8)
+    ap.add_argument("--dpi", type=int, default=100)
     args = ap.parse_args(argv)
     try:
+        for name, lo, hi in (("stride", 1, 1000), ("fps", 1, 120), ("dpi", 20, 600)):
+            if not lo <= getattr(args, name) <= hi:
+                raise UsageError(f"--{name} must be in [{lo}, {hi}], got {getattr(args, name)}")
         policies = load_policies(args.policy)
         if len(policies) != 1:
             raise UsageError("--policy: give exactly one policy")
@@ -122,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as err:
             raise UsageError(str(err))
         states = episode_states(policy, params, args.seed)
-        frames = animate(states, params, args.out)
+        frames = animate(states, params, args.out, args.fps, args.stride, args.dpi)
     except UsageError as err:
         ap.error(str(err))
     print(f"wrote {args.out} ({frames} frames, {len(states) - 1} steps)")
