@@ -2,11 +2,28 @@
 
 from __future__ import annotations
 
+import jax
 import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from jaxclass.sim import EnvParams, EnvState
+from jaxclass.sim import EnvParams, EnvState, reset, step_batch
+
+
+def roll_targets(params: EnvParams, n_envs: int = 16, n_steps: int = 300):
+    """Reset `n_envs` episodes (key 0), hover the drone for `n_steps` steps (key 1) under
+    `step_batch`. Returns (reset state, then per step positions, velocities, goals, rewards as NumPy)."""
+    _, s0 = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(0), n_envs), params)
+
+    @jax.jit
+    def roll(s):
+        def body(s, k):
+            _, s, r, *_ = step_batch(jax.random.split(k, n_envs), s, jnp.zeros((n_envs, 3)), params)
+            return s, (s.target_pos, s.target_vel, s.target_goal, r)
+        return jax.lax.scan(body, s, jax.random.split(jax.random.PRNGKey(1), n_steps))
+
+    _, out = roll(s0)
+    return (s0,) + tuple(np.asarray(x) for x in out)
 
 
 def make_state(params: EnvParams, drone_pos=(25.0, 25.0), drone_yaw=0.0, targets=(), belief=None,

@@ -83,25 +83,15 @@ def test_bad_parameters_are_named(field, value):
 
 def test_simulator_with_goal_walkers():
     """EnvParams(dynamics="goal_walkers"): walkers head for goals, get new ones, stay inside and apart."""
-    from jaxclass.sim import EnvParams, reset, step_batch
+    from conftest import roll_targets
+    from jaxclass.sim import EnvParams
 
     p = EnvParams(max_targets=8, min_targets=8, dynamics="goal_walkers", static_fraction=0.25)
-    n = 16
-    _, s = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(0), n), p)
+    s, ps, vs, goals, r = roll_targets(p)  # 75 s
     goal0 = np.asarray(s.target_goal)
     walking = np.asarray(s.active & ~s.target_static)
     # per-axis initial speeds: |v0| can exceed the desired speed (capped at target_speed_max)
     bound = np.maximum(np.asarray(s.target_desired_speed), np.linalg.norm(np.asarray(s.target_vel), axis=-1))
-
-    @jax.jit
-    def roll(s):
-        def body(s, k):
-            _, s, r, *_ = step_batch(jax.random.split(k, n), s, jnp.zeros((n, 3)), p)
-            return s, (s.target_pos, s.target_vel, s.target_goal, r)
-        return jax.lax.scan(body, s, jax.random.split(jax.random.PRNGKey(1), 300))  # 75 s
-
-    s, (ps, vs, goals, r) = roll(s)
-    ps, vs, goals = np.asarray(ps), np.asarray(vs), np.asarray(goals)
     assert np.all(np.isfinite(ps)) and np.all(np.isfinite(np.asarray(r)))
     assert ps.min() >= p.target_radius - 1e-4 and ps.max() <= p.arena_size - p.target_radius + 1e-4
     d0 = np.linalg.norm(ps[0] - goal0, axis=-1)[walking]
