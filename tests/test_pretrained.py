@@ -14,7 +14,7 @@ from jaxclass.sim import EnvParams
 # % of targets classified by the end (100 s) of the fixed episodes below, a little under what each
 # shipped policy reaches today (docs/results.md); a change that breaks a policy or the simulator
 # under it drops below.
-THRESHOLDS = {"attention": None, "deepsets": None, "lstm": None, "single_target": None}
+THRESHOLDS = {"attention": None, "deepsets": None, "lstm": None, "single_target": 92.0}
 EPISODES = EnvParams(min_targets=5, max_targets=5)
 
 
