@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The evaluations behind docs/results.md (paper §VI, Fig. 5), on the shipped policies.
-# Every method flies the same episodes (same --seed); about 25 minutes on 2 CPU cores.
+# Every method flies the same episodes (same --seed); tens of minutes on 2 CPU cores.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 OUT=docs/results
