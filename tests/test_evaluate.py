@@ -6,9 +6,8 @@ import jax
 import numpy as np
 import pytest
 
-from jaxclass import evaluate, train
+from jaxclass import evaluate
 from jaxclass.policies import handcrafted, random_policy
-from jaxclass.ppo import Phase, PPOConfig
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
 
@@ -37,9 +36,16 @@ def test_methods_share_episodes():
 
 
 def test_cli_with_builtin_and_trained_policies(tmp_path):
+    # a run folder as `python -m jaxclass.train` leaves it (policy.pkl; the trainer has its own tests)
+    import pickle
+
+    from jaxclass import nets
     run = tmp_path / "run"
-    train.run(PPOConfig(phases=(Phase(1024, 1, 2),), num_envs=16, rollout_steps=32, num_epochs=1, network="deepsets",
-                        updates_per_chunk=1), run, log=lambda *a, **k: None)
+    run.mkdir()
+    init, _ = nets.make("deepsets")
+    params = jax.tree_util.tree_map(lambda x: np.asarray(x)[None], init(jax.random.PRNGKey(0), EnvParams().obs_dim))
+    (run / "policy.pkl").write_bytes(pickle.dumps({"network": "deepsets", "obs_dim": EnvParams().obs_dim,
+                                                   "params": params}))
     out = tmp_path / "eval"
     assert evaluate.main(["--policy", f"random,handcrafted,{run}", "--targets", "1,2", "--episodes", "3",
                           "--dynamics", "constant_velocity", "--time-s", "10", "--out", str(out)]) == 0

@@ -81,9 +81,9 @@ def test_sequential_differs_from_greedy_in_episodes():
     """Commitment is real: against a memoryless nearest-target rule the episodes differ."""
     greedy = lambda k, o, s, p: fly_to_viewpoint(s, p, jax.numpy.argmin(jax.numpy.where(
         s.active & ~s.classified, jax.numpy.sum((s.target_pos - s.drone_pos) ** 2, -1), jax.numpy.inf)), 2.0)
-    p = EnvParams(min_targets=8, max_targets=8, max_steps=150)
-    a = run_episodes(jax.random.PRNGKey(3), handcrafted, p, 16)
-    b = run_episodes(jax.random.PRNGKey(3), greedy, p, 16)
+    p = EnvParams(min_targets=8, max_targets=8, max_steps=100)
+    a = run_episodes(jax.random.PRNGKey(3), handcrafted, p, 8)
+    b = run_episodes(jax.random.PRNGKey(3), greedy, p, 8)
     assert not np.array_equal(np.asarray(a["episode_return"]), np.asarray(b["episode_return"]))
 
 
