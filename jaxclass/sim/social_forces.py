@@ -1,7 +1,7 @@
 """Social-force pedestrian dynamics (Helbing & Molnar 1995), the paper's unseen target motion.
 
-Pure functions over (positions, velocities, goals, desired speeds) of M walkers; not yet wired
-into `EnvParams` / `step` (issue 6). Per walker i:
+Pure functions over (positions, velocities, goals, desired speeds) of M walkers, used by the
+simulator with `EnvParams(dynamics="social_forces")` (`jaxclass.sim.targets.move_walkers`). Per walker i:
     f_i = (v0_i e_i - v_i) / tau                                  driving, e_i toward the goal
         + sum_j w(e_i, -grad) * (-grad_r V(b_ij)),  V(b) = V0 exp(-b / sigma)     other walkers
         + sum_walls -grad_r U(r_iW),                U(r) = U0 exp(-r / R)         walls
