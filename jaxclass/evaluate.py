@@ -27,6 +27,7 @@ import numpy as np
 
 from jaxclass import nets, pretrained
 from jaxclass.policies import Sequential, handcrafted, network_on_target, random_policy
+from jaxclass.policies.sequential import mean_action
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
 
@@ -75,8 +76,7 @@ def network_policies(network: str, stacked_params) -> list:
 
 def _network_policy(apply, params):
     def policy(key, obs, state, env_params):
-        mean, _, _ = apply(params, obs.features, obs.mask)
-        return jnp.clip(mean, -1.0, 1.0)
+        return mean_action(apply, params, obs.features, obs.mask)
 
     return policy
 

@@ -8,9 +8,9 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
+from jaxclass.policies.sequential import Sequential
 from jaxclass.sim.drone import rotate, wrap_angle
 from jaxclass.sim.params import EnvParams
-from jaxclass.policies.sequential import Sequential
 from jaxclass.sim.state import EnvState, Observation
 
 

@@ -66,13 +66,17 @@ def as_stateful(policy) -> tuple[Callable, Callable]:
     return (lambda obs, state, params: jnp.int32(0)), (lambda k, o, s, p, c: (policy(k, o, s, p), c))
 
 
+def mean_action(apply, params_net, features, mask) -> jax.Array:
+    """A network's deterministic action: the mean of its Gaussian, clipped to [-1, 1]."""
+    mean, _, _ = apply(params_net, features, mask)
+    return jnp.clip(mean, -1.0, 1.0)
+
+
 def network_on_target(apply, params_net) -> Callable:
     """`act` for `Sequential` from a single-target network: it sees only target j (mask), acts
     with the mean of its Gaussian."""
 
     def act(key, obs: Observation, state: EnvState, env_params: EnvParams, j):
-        only_j = obs.mask & (jnp.arange(obs.mask.shape[0]) == j)
-        mean, _, _ = apply(params_net, obs.features, only_j)
-        return jnp.clip(mean, -1.0, 1.0)
+        return mean_action(apply, params_net, obs.features, obs.mask & (jnp.arange(obs.mask.shape[0]) == j))
 
     return act
