@@ -11,6 +11,8 @@ from pathlib import Path
 import jax
 import numpy as np
 
+from jaxclass.files import write_text
+
 
 def cpu_model() -> str:
     try:
@@ -46,8 +48,6 @@ def write_result(out_dir: Path, name: str, info: dict, payload: dict) -> Path:
     """Write `<out_dir>/<name>-<backend>.json` atomically, with the benchmark name, date and machine."""
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{name}-{info['jax_backend']}.json"
-    tmp = path.with_suffix(".json.tmp")
-    tmp.write_text(json.dumps({"benchmark": name, "date": time.strftime("%Y-%m-%d"), "machine": info, **payload},
-                              indent=2))
-    os.replace(tmp, path)
+    write_text(path, json.dumps({"benchmark": name, "date": time.strftime("%Y-%m-%d"), "machine": info, **payload},
+                                indent=2))
     return path

@@ -5,7 +5,9 @@
 
 For every cell (dynamics x target count) all methods fly the same episodes (the same keys).
 A trained policy is a shipped one (`jaxclass.pretrained`: attention, deepsets, lstm,
-single_target) or a run folder of `python -m jaxclass.train` (its policy.pkl); it acts with
+single_target; `single_target_nearest` is the single-target network on the nearest unclassified
+target it sees, without the sequential memory: the distillation teacher) or a run folder of
+`python -m jaxclass.train` (its policy.npz); it acts with
 the mean of its Gaussian, and each training seed is evaluated on its own (mean and standard
 deviation across seeds; standard error across episodes). Metrics: % of targets classified at
 `--time-s` (75 s), % misclassified at the end, targets classified over time, unclassified
@@ -16,22 +18,22 @@ from __future__ import annotations
 
 import argparse
 import json
-import pickle
 import sys
 import time
 from pathlib import Path
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
-from jaxclass import nets, pretrained
-from jaxclass.policies import Sequential, handcrafted, network_on_target, random_policy
-from jaxclass.policies.sequential import mean_action
+from jaxclass import pretrained
+from jaxclass.files import ArtifactError
+from jaxclass.policies import handcrafted, load_policy, network_policies, planner, random_policy, teacher_policy
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
 
-BUILTIN = {"random": random_policy, "handcrafted": handcrafted}
+POLICY = "policy.npz"  # in a run folder of python -m jaxclass.train
+BUILTIN = {"random": random_policy, "handcrafted": handcrafted, "planner": planner}
+NEAREST = "single_target_nearest"
 DEFAULT_TARGETS = "1,5,10,15,20,25,30,35,40"
 
 
@@ -46,39 +48,24 @@ def load_policies(spec: str) -> dict:
         if name in BUILTIN:
             out[name] = [BUILTIN[name]]
             continue
+        if name == NEAREST:  # the shipped single-target network without the sequential memory
+            out[name] = [teacher_policy("single_target")]
+            continue
         if name in pretrained.available():
             network, params, _ = pretrained.load(name)
             out[name] = network_policies(network, params)
             continue
-        path = Path(name) / "policy.pkl"
         if not Path(name).is_dir():
             raise UsageError(f"--policy: {name!r} is neither a built-in ({', '.join(BUILTIN)}), a shipped policy "
                              f"({', '.join(pretrained.available()) or 'none'}) nor a run folder")
-        if not path.exists():
-            raise UsageError(f"--policy: {name!r} has no policy.pkl (train it to the end, or it is not a run folder)")
-        saved = pickle.loads(path.read_bytes())
-        if saved["network"] == "mlp":
+        try:
+            network, params = load_policy(Path(name) / POLICY)
+        except ArtifactError as err:
+            raise UsageError(f"--policy: {err} (a run folder has policy.npz once its training ended)")
+        if network == "mlp":
             raise UsageError(f"--policy: {name!r} is a flat mlp policy, tied to its training target count")
-        out[Path(name).name] = network_policies(saved["network"], saved["params"])
+        out[Path(name).name] = network_policies(network, params)
     return out
-
-
-def network_policies(network: str, stacked_params) -> list:
-    """One policy per training seed (leading axis of every leaf). A single-target network is run
-    with the sequential extension (paper §VI-A); the others see all targets."""
-    _, apply = nets.make(network)
-    seeds = jax.tree_util.tree_leaves(stacked_params)[0].shape[0]
-    per_seed = [jax.tree_util.tree_map(lambda x, i=i: jnp.asarray(x[i]), stacked_params) for i in range(seeds)]
-    if network == "single_target":
-        return [Sequential(network_on_target(apply, p), "single_target") for p in per_seed]
-    return [_network_policy(apply, p) for p in per_seed]
-
-
-def _network_policy(apply, params):
-    def policy(key, obs, state, env_params):
-        return mean_action(apply, params, obs.features, obs.mask)
-
-    return policy
 
 
 def cell_metrics(classified_series, num_targets, num_misclassified, observed_series, t_index: int) -> dict:

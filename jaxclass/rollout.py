@@ -12,7 +12,8 @@ from typing import Callable
 import jax
 import jax.numpy as jnp
 
-from jaxclass.policies.sequential import as_stateful
+from jaxclass import nets
+from jaxclass.policies.sequential import Sequential, as_stateful, network_on_target
 from jaxclass.sim import EnvParams, reset, transition
 from jaxclass.sim.classifier import draw_noise
 from jaxclass.sim.observation import observe
@@ -33,7 +34,32 @@ def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes
     """
 
     init, act = as_stateful(policy)
+    return _episodes(key, init, act, params, num_episodes, series)
 
+
+@functools.partial(jax.jit, static_argnames=("network", "params", "num_episodes", "stochastic"))
+def run_network_episodes(key: jax.Array, network: str, net_params, params: EnvParams, num_episodes: int,
+                         stochastic: bool = False) -> dict:
+    """`run_episodes(..., series=True)` of network `network` (default config) with parameters
+    `net_params` as a traced argument, so evaluating many parameter values (a learning curve,
+    several seeds) compiles once. Acts with the mean of the Gaussian, or a sample of it with
+    `stochastic`; a single-target network is run sequentially (as `jaxclass.evaluate` does)."""
+    _, apply = nets.make(network)
+    if network == "single_target":
+        init, act = as_stateful(Sequential(network_on_target(apply, net_params)))
+        if stochastic:
+            raise ValueError("run_network_episodes: a single-target network is evaluated with its mean action only")
+    else:
+        def act(k, obs, state, p, carry):
+            mean, log_std, _ = apply(net_params, obs.features, obs.mask)
+            a = mean + jnp.exp(log_std) * jax.random.normal(k, mean.shape) if stochastic else mean
+            return jnp.clip(a, -1.0, 1.0), carry
+
+        init = lambda obs, state, p: jnp.int32(0)
+    return _episodes(key, init, act, params, num_episodes, True)
+
+
+def _episodes(key, init, act, params: EnvParams, num_episodes: int, series: bool) -> dict:
     def one(k):
         k_reset, k_run = jax.random.split(k)
         obs, state = reset(k_reset, params)

@@ -5,9 +5,9 @@ targets). Every `PPOConfig` field has a flag (`--num-envs 128`, `--phases 100000
 `--config run.json` loads a config (preset < config file < flags); `--out DIR` picks the run
 folder; `--resume DIR` continues a run exactly where its last checkpoint left it.
 
-The run folder holds config.json, metrics.jsonl (one line per update), checkpoint.pkl (written
-atomically after every chunk of updates and on Ctrl-C), policy.pkl (final parameters) and
-learning_curve.png.
+The run folder holds config.json, metrics.jsonl (one line per update), checkpoint.npz (written
+atomically after every chunk of updates and on Ctrl-C), policy.npz (final parameters; both are
+data-only files, `jaxclass.files`) and learning_curve.png.
 """
 
 from __future__ import annotations
@@ -18,7 +18,6 @@ import functools
 import json
 import math
 import os
-import pickle
 import sys
 import time
 import warnings
@@ -29,11 +28,14 @@ import jax.numpy as jnp
 import numpy as np
 
 from jaxclass import nets
+from jaxclass.policies import as_stateful, save_policy, teacher_policy
 from jaxclass.ppo import PRESETS, Phase, PPOConfig, checkpoint, make_trainer
+from jaxclass.ppo.distill import make_distiller
 from jaxclass.ppo.sharding import data_mesh, shard_train_state
 from jaxclass.sim import EnvParams, reset, step_batch
 
-CHECKPOINT = "checkpoint.pkl"
+CHECKPOINT = "checkpoint.npz"
+POLICY = "policy.npz"
 
 
 class NonFiniteLoss(RuntimeError):
@@ -52,7 +54,28 @@ def updates_in(config: PPOConfig, phase: Phase) -> int:
 def build(config: PPOConfig, phase: Phase):
     """Jitted, seed-vmapped init and chunk functions of one phase (cached: a resumed or repeated
     run in the same process reuses the compilations)."""
-    return _build(config, phase, step_batch)
+    # the PPO phases do not depend on the distillation settings: one compilation with or without them
+    return _build(config.replace(teacher="", distill_steps=0), phase, step_batch)
+
+
+def distill_phase(config: PPOConfig) -> Phase:
+    """The distillation stage as a phase: `distill_steps` on the first phase's target counts."""
+    return Phase(config.distill_steps, config.phases[0].min_targets, config.phases[0].max_targets)
+
+
+def build_distill(config: PPOConfig):
+    """Jitted, seed-vmapped init and chunk functions of the distillation stage (cached)."""
+    return _build_distill(config, step_batch)
+
+
+@functools.lru_cache(maxsize=4)
+def _build_distill(config: PPOConfig, env_step_batch):
+    net_init, apply = nets.make(config.network)
+    env_params = env_params_for(config, distill_phase(config))
+    teacher_init, teacher_act = as_stateful(teacher_policy(config.teacher))
+    d = make_distiller(config, env_params, reset, env_step_batch, apply, net_init, env_params.obs_dim,
+                       teacher_init, teacher_act)
+    return jax.jit(jax.vmap(lambda k: d.init(k))), jax.jit(jax.vmap(d.update_chunk))
 
 
 @functools.lru_cache(maxsize=16)
@@ -63,13 +86,13 @@ def _build(config: PPOConfig, phase: Phase, env_step_batch):
     env_params = env_params_for(config, phase)
     tr = make_trainer(config, env_params, reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch)
     init = jax.jit(jax.vmap(tr.init, in_axes=(0, 0, 0, 0, 0, 0)))
-    fresh = jax.jit(jax.vmap(lambda k: tr.init(k)))
+    fresh = jax.jit(jax.vmap(lambda k, params=None: tr.init(k, params)))  # new learner, or new optimiser on params
     chunk = jax.jit(jax.vmap(tr.update_chunk))
     return fresh, init, chunk
 
 
 def seed_keys(config: PPOConfig, phase_index: int):
-    base = jax.random.fold_in(jax.random.PRNGKey(config.seed), phase_index)
+    base = jax.random.fold_in(jax.random.PRNGKey(config.seed), phase_index + 1000 if phase_index < 0 else phase_index)
     return jax.random.split(base, config.num_seeds)
 
 
@@ -130,7 +153,10 @@ def config_from_args(args, ap) -> PPOConfig:
             config = PPOConfig.from_dict({**config.to_dict(), **data})
         overrides = {f.name: getattr(args, f.name) for f in dataclasses.fields(PPOConfig)
                      if getattr(args, f.name) is not None}
-        return config.replace(**overrides)
+        config = config.replace(**overrides)
+        if config.teacher:
+            teacher_policy(config.teacher)  # a clear error now rather than after the first compile
+        return config
     except (ValueError, TypeError) as err:
         ap.error(str(err))
 
@@ -156,15 +182,26 @@ def _fmt(x, spec):
     return "   n/a" if x is None else format(x, spec)
 
 
-def run(config: PPOConfig, out: Path, resume: bool = False, log=print) -> dict:
+def _stage(config: PPOConfig, phase_i: int):
+    """(phase, fresh, init, chunk) of stage `phase_i`: -1 is distillation, 0.. the PPO phases."""
+    if phase_i < 0:
+        fresh, chunk = build_distill(config)
+        return distill_phase(config), fresh, None, chunk
+    phase = config.phases[phase_i]
+    return (phase,) + build(config, phase)
+
+
+def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=None) -> dict:
+    """Train `config` into run folder `out` (or continue it). `on_chunk(state, phase_index,
+    total_steps)` is called after every chunk (phase_index -1 during distillation)."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
     metrics_path = out / "metrics.jsonl"
-    phase_i, update_in_phase, total_updates, total_steps = 0, 0, 0, 0
+    phase_i, update_in_phase, total_updates, total_steps = (-1 if config.distill_steps else 0), 0, 0, 0
     ts = None
     if resume:
         phase_i = checkpoint.read_meta(out / CHECKPOINT)["phase"]
-        fresh, _, _ = build(config, config.phases[phase_i])
+        _, fresh, _, _ = _stage(config, phase_i)
         ts, meta = checkpoint.load(out / CHECKPOINT, fresh(seed_keys(config, phase_i)))
         update_in_phase, total_updates, total_steps = meta["update_in_phase"], meta["total_updates"], meta["total_steps"]
         lines = metrics_path.read_text().splitlines()[:total_updates] if metrics_path.exists() else []
@@ -173,9 +210,11 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print) -> dict:
     elif metrics_path.exists():
         metrics_path.unlink()
 
-    total_planned = sum(updates_in(config, p) * config.steps_per_update for p in config.phases)
+    stages = ((distill_phase(config),) if config.distill_steps else ()) + config.phases
+    total_planned = sum(updates_in(config, p) * config.steps_per_update for p in stages)
     log(f"jaxclass.train: {config.network} policy, {config.num_seeds} seed(s), {total_planned:,} env steps "
-        f"in {len(config.phases)} phase(s), {config.steps_per_update:,} steps/update; "
+        f"in {len(config.phases)} phase(s){f' after distilling {config.teacher!r}' if config.distill_steps else ''}, "
+        f"{config.steps_per_update:,} steps/update; "
         f"JAX {jax.__version__} on {jax.default_backend()} ({jax.local_device_count()} device(s)); run folder {out}")
 
     def save(ts, phase_i, update_in_phase):
@@ -189,11 +228,12 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print) -> dict:
     t_start, steps_at_start = None, total_steps  # the rate is counted from the end of the first chunk
     try:
         while phase_i < len(config.phases):
-            phase = config.phases[phase_i]
+            phase, fresh, init, chunk = _stage(config, phase_i)
             n_updates = updates_in(config, phase)
-            fresh, init, chunk = build(config, phase)
             if ts is None:
                 ts = fresh(seed_keys(config, phase_i))
+            elif update_in_phase == 0 and phase_i == 0 and config.distill_steps:  # distilled: PPO's own optimiser
+                ts = fresh(seed_keys(config, phase_i), ts.params)
             elif update_in_phase == 0:  # new phase: keep the learner, start new episodes
                 ts = init(seed_keys(config, phase_i), ts.params, ts.opt_state, ts.kl_coef, ts.update,
                           jnp.zeros_like(ts.env_steps))
@@ -212,7 +252,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print) -> dict:
                     for r in rows[:take]:
                         total_updates += 1
                         total_steps += config.steps_per_update
-                        r.update(update=total_updates, phase=phase_i + 1, total_env_steps=total_steps,
+                        r.update(update=total_updates, phase=phase_i + 1, total_env_steps=total_steps,  # 0: distillation
                                  steps_per_s=len(rows) * config.steps_per_update * config.num_seeds / dt)
                         f.write(json.dumps(r) + "\n")
                 update_in_phase += take
@@ -224,11 +264,15 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print) -> dict:
                 else:
                     rate = (total_steps - steps_at_start) * config.num_seeds / (time.perf_counter() - t_start)
                 eta = (total_planned - total_steps) * config.num_seeds / max(rate, 1e-9)
-                log(f"[phase {phase_i + 1}/{len(config.phases)} {phase.min_targets}-{phase.max_targets} targets] "
+                stage = "distill" if phase_i < 0 else f"phase {phase_i + 1}/{len(config.phases)}"
+                loss = f"bc {last['bc_loss']:.4f}" if phase_i < 0 else f"kl {last['kl']:.4f}"
+                log(f"[{stage} {phase.min_targets}-{phase.max_targets} targets] "
                     f"update {total_updates:>5}  steps {total_steps:>12,}  {rate:>8,.0f} steps/s  "
                     f"return {_fmt(last.get('episode_return'), '8.1f')}  "
                     f"classified {_fmt(None if last.get('classified_fraction') is None else 100 * last['classified_fraction'], '5.1f')}%  "
-                    f"kl {last['kl']:.4f}  ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}", flush=True)
+                    f"{loss}  ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}", flush=True)
+                if on_chunk is not None:
+                    on_chunk(ts, phase_i, total_steps)
             phase_i += 1
             update_in_phase = 0
     except KeyboardInterrupt:
@@ -237,11 +281,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print) -> dict:
         log(f"\ninterrupted: checkpoint of update {total_updates} kept in {out / CHECKPOINT}; "
             f"continue with --resume {out}")
         raise
-    policy = {"network": config.network, "obs_dim": EnvParams().obs_dim,
-              "params": jax.tree_util.tree_map(np.asarray, ts.params)}
-    tmp = out / "policy.pkl.tmp"
-    tmp.write_bytes(pickle.dumps(policy))
-    os.replace(tmp, out / "policy.pkl")
+    save_policy(out / POLICY, config.network, EnvParams().obs_dim, ts.params)
     rows = [json.loads(line) for line in metrics_path.read_text().splitlines()]
     plot_learning_curve(rows, out / "learning_curve.png", config)
     summary = summarise(rows)
@@ -290,7 +330,7 @@ def plot_learning_curve(rows: list[dict], path: Path, config: PPOConfig) -> None
             smooth = np.convolve(ys, np.ones(w) / w, mode="valid")
             ax.plot(xs[w - 1:], smooth, lw=2, label=f"running mean of {w} updates")
         edge = 0
-        for p in config.phases[:-1]:
+        for p in ((distill_phase(config),) if config.distill_steps else ()) + config.phases[:-1]:
             edge += updates_in(config, p) * config.steps_per_update
             ax.axvline(edge, color="grey", ls="--", lw=0.8)
         ax.set_xlabel("environment steps")
@@ -308,13 +348,17 @@ def main(argv: list[str] | None = None) -> int:
     ap = make_parser()
     args = ap.parse_args(argv)
     if args.resume is not None:
-        if not (args.resume / "config.json").exists() or not (args.resume / CHECKPOINT).exists():
-            ap.error(f"--resume {args.resume}: no config.json and {CHECKPOINT} there")
+        if not (args.resume / "config.json").exists():
+            ap.error(f"--resume {args.resume}: no config.json there (not a run folder)")
         try:
             config = PPOConfig.from_dict(json.loads((args.resume / "config.json").read_text()))
         except (ValueError, TypeError, json.JSONDecodeError) as err:
             ap.error(f"--resume {args.resume}: {err}")
         out, resume = args.resume, True
+        try:
+            checkpoint.read_meta(out / CHECKPOINT)
+        except checkpoint.ArtifactError as err:
+            ap.error(f"--resume: {err}")
     else:
         config = config_from_args(args, ap)
         out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
@@ -324,6 +368,9 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"PPOConfig.num_envs ({config.num_envs}) must be a multiple of the number of devices ({devices})")
     try:
         run(config, out, resume)
+    except checkpoint.ArtifactError as err:  # a checkpoint of another configuration
+        print(f"error: --resume: {err}", file=sys.stderr)
+        return 2
     except NonFiniteLoss as err:
         print(f"error: {err}; stopped, the last good checkpoint is kept in {out / CHECKPOINT}", file=sys.stderr)
         return 1

@@ -1,4 +1,4 @@
-"""Ship a trained run with the package: `python scripts/export_pretrained.py RUN_DIR NAME --note "..."`.
+"""Ship a trained run with the package: `python scripts/export_pretrained.py RUN_DIR [RUN_DIR ...] NAME --note "..."`.
 
 Writes jaxclass/pretrained/NAME.npz (parameters, leading axis = seed) and NAME.json (network,
 PPOConfig, steps, training wall time summed over its updates, machine, the last updates' metrics
@@ -8,7 +8,6 @@ and the free-text note: how it was trained, e.g. alongside which other runs).
 import argparse
 import json
 import os
-import pickle
 import platform
 import sys
 from pathlib import Path
@@ -18,39 +17,53 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from benchmarks.machine import describe  # noqa: E402
-from jaxclass import pretrained  # noqa: E402
+from jaxclass import files, pretrained  # noqa: E402
+from jaxclass.files import ArtifactError  # noqa: E402
+from jaxclass.policies import load_policy  # noqa: E402
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("run", type=Path)
+    ap.add_argument("run", type=Path, nargs="+", help="run folder(s); several are one seed each (or more), "
+                                                      "stacked in this order, and must share their config but the seed")
     ap.add_argument("name")
     ap.add_argument("--note", default="")
     ap.add_argument("--command", default="", help="the command that trained it")
     args = ap.parse_args(argv)
-    policy_path = args.run / "policy.pkl"
-    if not policy_path.exists():
-        ap.error(f"{args.run}: no policy.pkl (the run has not finished)")
-    saved = pickle.loads(policy_path.read_bytes())
-    config = json.loads((args.run / "config.json").read_text())
-    rows = [json.loads(line) for line in (args.run / "metrics.jsonl").read_text().splitlines()]
+    saved, configs, curves = [], [], []
+    for run in args.run:
+        try:
+            network, params = load_policy(run / "policy.npz")
+        except ArtifactError as err:
+            ap.error(f"{run}: {err} (has the run finished?)")
+        saved.append({"network": network, "params": params, "obs_dim": files.read_meta(run / "policy.npz")["obs_dim"]})
+        configs.append(json.loads((run / "config.json").read_text()))
+        curves.append([json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()])
+    strip = lambda c: {k: v for k, v in c.items() if k not in ("seed", "num_seeds")}
+    if any(strip(c) != strip(configs[0]) for c in configs) or len({s["network"] for s in saved}) != 1:
+        ap.error("the runs differ in more than their seed: not one policy")
+    config = dict(configs[0], num_seeds=sum(c["num_seeds"] for c in configs))  # seed: the first run's
     steps_per_update = config["num_envs"] * config["rollout_steps"]
-    wall = sum(steps_per_update * config["num_seeds"] / r["steps_per_s"] for r in rows)
+    # runs side by side (one per core) take the longest one's time
+    walls = [sum(steps_per_update * c["num_seeds"] / r["steps_per_s"] for r in rows) for c, rows in zip(configs, curves)]
+    rows = curves[0]
     k = max(1, len(rows) // 10)
-    last = {key: float(np.mean([r[key] for r in rows[-k:] if r.get(key) is not None]))
+    mean_over = lambda key, rs: [r[key] for r in rs[-k:] if r.get(key) is not None]
+    last = {key: float(np.mean([v for rs in curves for v in mean_over(key, rs)]))
             for key in ("episode_return", "classified_fraction", "num_misclassified")
-            if any(r.get(key) is not None for r in rows[-k:])}
-    meta = {"obs_dim": saved["obs_dim"], "config": config, "env_steps": rows[-1]["total_env_steps"],
-            "updates": len(rows), "train_wall_s": round(wall, 1), "machine": describe(),
-            "platform": platform.platform(), "command": args.command, "note": args.note,
+            if any(mean_over(key, rs) for rs in curves)}
+    params = jax.tree_util.tree_map(lambda *xs: np.concatenate([np.asarray(x) for x in xs]), *[s["params"] for s in saved])
+    meta = {"obs_dim": saved[0]["obs_dim"], "config": config, "env_steps": rows[-1]["total_env_steps"],
+            "updates": len(rows), "run_seeds": [c["seed"] for c in configs], "train_wall_s": round(max(walls), 1), "train_wall_s_per_run": [round(w, 1) for w in walls],
+            "machine": describe(), "platform": platform.platform(), "command": args.command, "note": args.note,
             "last_10pct_updates": last,
-            # learning curve, one row per update: env steps, mean return and classified fraction of
-            # the episodes that ended in it (None where none did)
+            # learning curve (the first run), one row per update: env steps, mean return and classified
+            # fraction of the episodes that ended in it (None where none did)
             "curve": [[r["total_env_steps"], r.get("episode_return"), r.get("classified_fraction")] for r in rows]}
-    pretrained.save(args.name, saved["network"], jax.tree_util.tree_map(np.asarray, saved["params"]), meta)
+    pretrained.save(args.name, saved[0]["network"], params, meta)
     size = os.path.getsize(pretrained.HERE / f"{args.name}.npz")
-    print(f"wrote jaxclass/pretrained/{args.name}.npz ({size / 1024:.0f} KiB) and .json: {saved['network']}, "
-          f"{meta['env_steps']:,} steps, {wall / 60:.1f} min")
+    print(f"wrote jaxclass/pretrained/{args.name}.npz ({size / 1024:.0f} KiB) and .json: {saved[0]['network']}, "
+          f"{config['num_seeds']} seed(s), {meta['env_steps']:,} steps, {max(walls) / 60:.1f} min")
     return 0
 
 

@@ -36,16 +36,14 @@ def test_methods_share_episodes():
 
 
 def test_cli_with_builtin_and_trained_policies(tmp_path):
-    # a run folder as `python -m jaxclass.train` leaves it (policy.pkl; the trainer has its own tests)
-    import pickle
-
+    # a run folder as `python -m jaxclass.train` leaves it (policy.npz; the trainer has its own tests)
     from jaxclass import nets
+    from jaxclass.policies import save_policy
     run = tmp_path / "run"
     run.mkdir()
     init, _ = nets.make("deepsets")
     params = jax.tree_util.tree_map(lambda x: np.asarray(x)[None], init(jax.random.PRNGKey(0), EnvParams().obs_dim))
-    (run / "policy.pkl").write_bytes(pickle.dumps({"network": "deepsets", "obs_dim": EnvParams().obs_dim,
-                                                   "params": params}))
+    save_policy(run / "policy.npz", "deepsets", EnvParams().obs_dim, params)
     out = tmp_path / "eval"
     assert evaluate.main(["--policy", f"random,handcrafted,{run}", "--targets", "1,2", "--episodes", "3",
                           "--dynamics", "constant_velocity", "--time-s", "10", "--out", str(out)]) == 0
@@ -74,7 +72,7 @@ def test_bad_arguments_exit_2(args, needle, capsys):
 def test_run_folder_without_policy_exits_2(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         evaluate.main(["--policy", str(tmp_path), "--targets", "1"])
-    assert e.value.code == 2 and "no policy.pkl" in capsys.readouterr().err
+    assert e.value.code == 2 and "policy.npz: no such file" in capsys.readouterr().err
 
 
 def test_single_target_network_runs_sequentially():

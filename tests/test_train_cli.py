@@ -17,13 +17,13 @@ TINY = PPOConfig(phases=(Phase(4 * 512, 1, 2),), num_envs=16, rollout_steps=32, 
 
 
 def _params(out):
-    return checkpoint.load(out / "checkpoint.pkl", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
+    return checkpoint.load(out / "checkpoint.npz", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
 
 
 def test_run_folder_and_exact_resume(tmp_path):
     full = tmp_path / "full"
     train.run(TINY, full, log=lambda *a, **k: None)
-    for name in ("config.json", "metrics.jsonl", "checkpoint.pkl", "policy.pkl", "learning_curve.png"):
+    for name in ("config.json", "metrics.jsonl", "checkpoint.npz", "policy.npz", "learning_curve.png"):
         assert (full / name).exists(), name
     rows = [json.loads(x) for x in (full / "metrics.jsonl").read_text().splitlines()]
     assert [r["update"] for r in rows] == [1, 2, 3, 4]
@@ -40,7 +40,7 @@ def test_run_folder_and_exact_resume(tmp_path):
 
     with pytest.raises(KeyboardInterrupt):
         train.run(TINY, cut, log=interrupt_after_two)
-    assert checkpoint.read_meta(cut / "checkpoint.pkl")["total_updates"] == 2
+    assert checkpoint.read_meta(cut / "checkpoint.npz")["total_updates"] == 2
     train.run(TINY, cut, resume=True, log=lambda *a, **k: None)
     a, b = _params(full), _params(cut)
     for x, y in zip(jax.tree_util.tree_leaves(a), jax.tree_util.tree_leaves(b)):
@@ -61,7 +61,7 @@ def test_non_finite_loss_stops_and_keeps_last_good_checkpoint(tmp_path, monkeypa
     with pytest.raises(train.NonFiniteLoss):
         train.run(TINY, tmp_path, log=lambda *a, **k: None)
     # update 1 covers steps 0-31 (finite), update 2 reaches step 40: only update 1 is kept
-    assert checkpoint.read_meta(tmp_path / "checkpoint.pkl")["total_updates"] == 1
+    assert checkpoint.read_meta(tmp_path / "checkpoint.npz")["total_updates"] == 1
     assert len((tmp_path / "metrics.jsonl").read_text().splitlines()) == 1
 
 
@@ -101,7 +101,7 @@ def test_seeds_run_as_one_program(tmp_path):
     train.run(config, tmp_path, log=lambda *a, **k: None)
     rows = [json.loads(x) for x in (tmp_path / "metrics.jsonl").read_text().splitlines()]
     assert len(rows[0]["loss_per_seed"]) == 2 and rows[0]["loss_per_seed"][0] != rows[0]["loss_per_seed"][1]
-    import pickle
-    policy = pickle.loads((tmp_path / "policy.pkl").read_bytes())
-    w = jax.tree_util.tree_leaves(policy["params"])[0]
+    from jaxclass.policies import load_policy
+    network, params = load_policy(tmp_path / "policy.npz")
+    w = np.asarray(jax.tree_util.tree_leaves(params)[0])
     assert w.shape[0] == 2 and not np.allclose(w[0], w[1])

@@ -1,51 +1,28 @@
-"""Atomic checkpoints of a pytree: write a temporary file, fsync, rename over the old one.
+"""Training checkpoints: the whole train state as a data-only `.npz` (`jaxclass.files`).
 
-A crash or Ctrl-C during a write leaves the previous checkpoint intact. Leaves are stored as
-NumPy arrays; loading needs a template pytree of the same structure (built by the caller from
-the same config), so no code objects are unpickled.
+Written atomically (a crash or Ctrl-C during a write leaves the previous checkpoint intact).
+Loading needs a template pytree of the same structure, built by the caller from the same config;
+the file holds only arrays and JSON, so loading it runs no code from it.
 """
 
 from __future__ import annotations
 
 import os
-import pickle
-from pathlib import Path
 
-import jax
 import jax.numpy as jnp
-import numpy as np
+import jax
 
-FORMAT = 1
+from jaxclass.files import ArtifactError, load_tree, read_meta, save_tree
+
+__all__ = ["ArtifactError", "load", "read_meta", "save"]
 
 
 def save(path: str | os.PathLike, tree, meta: dict) -> None:
-    path = Path(path)
-    leaves = [np.asarray(x) for x in jax.tree_util.tree_leaves(tree)]
-    payload = {"format": FORMAT, "meta": meta, "structure": str(jax.tree_util.tree_structure(tree)), "leaves": leaves}
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        pickle.dump(payload, f, protocol=pickle.HIGHEST_PROTOCOL)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    save_tree(path, tree, meta)
 
 
 def load(path: str | os.PathLike, template):
-    """(tree, meta) with `template`'s structure; raises ValueError if the file does not match."""
-    with open(path, "rb") as f:
-        payload = pickle.load(f)
-    if payload.get("format") != FORMAT:
-        raise ValueError(f"{path}: unknown checkpoint format {payload.get('format')!r}")
-    structure = jax.tree_util.tree_structure(template)
-    if payload["structure"] != str(structure):
-        raise ValueError(f"{path}: checkpoint does not match this configuration (different pytree structure)")
-    shapes = [np.shape(x) for x in jax.tree_util.tree_leaves(template)]
-    if [x.shape for x in payload["leaves"]] != shapes:
-        raise ValueError(f"{path}: checkpoint array shapes do not match this configuration")
-    return jax.tree_util.tree_unflatten(structure, [jnp.asarray(x) for x in payload["leaves"]]), payload["meta"]
-
-
-def read_meta(path: str | os.PathLike) -> dict:
-    """The metadata of a checkpoint, without its arrays' structure check."""
-    with open(path, "rb") as f:
-        return pickle.load(f)["meta"]
+    """(tree, meta) with `template`'s structure; raises ArtifactError (a ValueError) if the file
+    is unreadable or does not match."""
+    tree, meta = load_tree(path, template)
+    return jax.tree_util.tree_map(jnp.asarray, tree), meta

@@ -63,6 +63,10 @@ class PPOConfig:
     seed: int = 0
     num_seeds: int = 1  # independent runs vmapped in one program
     updates_per_chunk: int = 5  # updates compiled as one lax.scan between host reports
+    # distillation of a teacher before PPO (jaxclass/ppo/distill.py; not in the paper, docs/training.md)
+    teacher: str = ""  # "" (none), "handcrafted" or a shipped policy name (jaxclass.pretrained)
+    distill_steps: int = 0  # environment steps of DAgger before the PPO phases (on phases[0]'s targets)
+    distill_learning_rate: float = 1e-3
 
     def __post_init__(self):
         from jaxclass.nets import NETWORKS
@@ -78,6 +82,12 @@ class PPOConfig:
         _int(self, "seed", 0, 2**31 - 1)
         _int(self, "num_seeds", 1, 1000)
         _int(self, "updates_per_chunk", 1, 10**6)
+        _int(self, "distill_steps", 0, 10**13)
+        if not isinstance(self.teacher, str):
+            raise ValueError(f"PPOConfig.teacher must be a string, got {self.teacher!r}")
+        if self.distill_steps > 0 and not self.teacher:
+            raise ValueError("PPOConfig.teacher must name a policy when distill_steps > 0")
+        _float(self, "distill_learning_rate", 0.0, math.inf, open_lo=True)
         for name in ("learning_rate", "max_grad_norm", "vf_clip", "kl_target"):
             _float(self, name, 0.0, math.inf, open_lo=True)
         for name in ("ent_coef", "vf_coef", "kl_coef_init"):
@@ -122,4 +132,8 @@ PRESETS = {
     "default": PPOConfig(phases=(Phase(3_000_000, 1, 3),), num_envs=64, rollout_steps=64, num_epochs=4,
                          updates_per_chunk=10),
     "paper": PPOConfig(),
+    # the recipe (docs/training.md, "Recipe"): DAgger from the shipped single-target network, then PPO
+    # with a light value loss; about 45 minutes per seed on one CPU core
+    "distill": PPOConfig(phases=(Phase(4_000_000, 1, 12),), num_envs=64, rollout_steps=64, num_epochs=4,
+                         updates_per_chunk=10, vf_coef=0.05, teacher="single_target", distill_steps=3_000_000),
 }

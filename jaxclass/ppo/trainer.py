@@ -40,6 +40,16 @@ class TrainState:
     env_steps: chex.Array  # () int32 environment steps done in this program (the driver counts the total)
 
 
+def bootstrap_gae(traj: dict, last_value, config: PPOConfig):
+    """(advantages, value targets) of a rollout (time-major `reward`, `value`, `term`, `trunc`,
+    `final_value`): the next value is the following step's, the value of the final observation
+    where the episode was truncated, and `last_value` after the last step."""
+    next_values = jnp.concatenate([traj["value"][1:], last_value[None]], axis=0)
+    next_values = jnp.where(traj["trunc"], traj["final_value"], next_values)
+    return gae(traj["reward"], traj["value"], next_values, traj["term"], traj["trunc"], config.gamma,
+               config.gae_lambda)
+
+
 def make_optimizer(config: PPOConfig) -> optax.GradientTransformation:
     return optax.chain(optax.clip_by_global_norm(config.max_grad_norm), optax.adam(config.learning_rate, eps=1e-5))
 
@@ -98,11 +108,7 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
             return (env_state2, obs2, key), (out, episode)
 
         (env_state, obs, key), (traj, episode) = jax.lax.scan(body, (ts.env_state, ts.obs, ts.key), None, length=t_len)
-        last_value = v_apply(ts.params, obs.features, obs.mask)[2]
-        next_values = jnp.concatenate([traj["value"][1:], last_value[None]], axis=0)
-        next_values = jnp.where(traj["trunc"], traj["final_value"], next_values)
-        adv, target = gae(traj["reward"], traj["value"], next_values, traj["term"], traj["trunc"],
-                          config.gamma, config.gae_lambda)
+        adv, target = bootstrap_gae(traj, v_apply(ts.params, obs.features, obs.mask)[2], config)
         episode = jax.tree_util.tree_map(jnp.sum, episode)
         return ts.replace(env_state=env_state, obs=obs, key=key), traj, adv, target, episode
 

@@ -12,11 +12,13 @@ no longer fits a shipped file fails loudly instead of evaluating garbage.
 from __future__ import annotations
 
 import json
-import os
+import zipfile
 from pathlib import Path
 
 import jax
 import numpy as np
+
+from jaxclass.files import ArtifactError, atomic_write, write_text
 
 HERE = Path(__file__).parent
 
@@ -38,21 +40,24 @@ def load(name: str, directory: Path = HERE) -> tuple[str, dict, dict]:
     npz, meta_path = directory / f"{name}.npz", directory / f"{name}.json"
     if not npz.exists() or not meta_path.exists():
         raise FileNotFoundError(f"no shipped policy {name!r} in {directory}; available: {available()}")
-    meta = json.loads(meta_path.read_text())
-    init, _ = nets.make(meta["network"])
+    try:
+        meta = json.loads(meta_path.read_text())
+        init, _ = nets.make(meta["network"])
+        with np.load(npz, allow_pickle=False) as data:
+            arrays = dict(data)
+    except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as err:
+        raise ArtifactError(f"{npz}: not a readable shipped policy (truncated or corrupted?): {type(err).__name__}") from None
     template = init(jax.random.PRNGKey(0), meta.get("obs_dim", EnvParams().obs_dim))
     leaves_t, treedef = jax.tree_util.tree_flatten_with_path(template)
-    with np.load(npz) as data:
-        arrays = dict(data)
     missing = [_key(p) for p, _ in leaves_t if _key(p) not in arrays]
     if missing or len(arrays) != len(leaves_t):
-        raise ValueError(f"{npz}: parameters do not fit network {meta['network']!r} "
+        raise ArtifactError(f"{npz}: parameters do not fit network {meta['network']!r} "
                          f"(missing {missing[:3]}, {len(arrays)} arrays for {len(leaves_t)} leaves)")
     leaves = []
     for p, leaf in leaves_t:
         a = arrays[_key(p)]
         if a.shape[1:] != np.shape(leaf):
-            raise ValueError(f"{npz}: {_key(p)} has shape {a.shape[1:]}, network {meta['network']!r} wants "
+            raise ArtifactError(f"{npz}: {_key(p)} has shape {a.shape[1:]}, network {meta['network']!r} wants "
                              f"{np.shape(leaf)}")
         leaves.append(a)
     return meta["network"], jax.tree_util.tree_unflatten(treedef, leaves), meta
@@ -62,10 +67,5 @@ def save(name: str, network: str, stacked_params, meta: dict, directory: Path = 
     """Write `<name>.npz` and `<name>.json` atomically (temporary file, then rename)."""
     directory.mkdir(parents=True, exist_ok=True)
     flat = {_key(p): np.asarray(x) for p, x in jax.tree_util.tree_flatten_with_path(stacked_params)[0]}
-    tmp = directory / f".{name}.npz.tmp"
-    with open(tmp, "wb") as f:
-        np.savez_compressed(f, **flat)
-    os.replace(tmp, directory / f"{name}.npz")
-    tmp = directory / f".{name}.json.tmp"
-    tmp.write_text(json.dumps(dict(meta, network=network), indent=1))
-    os.replace(tmp, directory / f"{name}.json")
+    atomic_write(directory / f"{name}.npz", lambda f: np.savez_compressed(f, **flat))
+    write_text(directory / f"{name}.json", json.dumps(dict(meta, network=network), indent=1))

@@ -1,0 +1,97 @@
+"""Files written for later loading: data only, written atomically, checked on load.
+
+Every trained artifact (training checkpoints, final policies, shipped policies) is a NumPy `.npz`
+read with `allow_pickle=False`, so loading a file never runs code from it (a pickle does: a crafted
+`policy.pkl` could run any command). A pytree is stored as its leaves ("0000", "0001", ...) plus a
+JSON metadata entry that holds the tree's structure; `load_tree` rebuilds the tree from a template
+made from the same config and checks structure and every shape, and any unreadable, truncated or
+mismatched file gives one `ArtifactError` line. `atomic_write` is the one temporary-file, fsync,
+rename helper: a crash or Ctrl-C mid-write leaves the previous file intact.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import zipfile
+from pathlib import Path
+from typing import Callable
+
+import jax
+import numpy as np
+
+META = "__meta__"
+FORMAT = 2
+
+
+class ArtifactError(ValueError):
+    """A file that cannot be loaded: missing, not ours, truncated, corrupted, or of another config."""
+
+
+def atomic_write(path: str | os.PathLike, write: Callable) -> None:
+    """`write(f)` into a temporary file beside `path`, fsync, then rename it over `path`."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    with open(tmp, "wb") as f:
+        write(f)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def write_text(path: str | os.PathLike, text: str) -> None:
+    atomic_write(path, lambda f: f.write(text.encode()))
+
+
+def save_tree(path: str | os.PathLike, tree, meta: dict) -> None:
+    """Write a pytree's leaves and `meta` (JSON-able) as one `.npz`, atomically."""
+    leaves, treedef = jax.tree_util.tree_flatten(tree)
+    arrays = {f"{i:04d}": np.asarray(x) for i, x in enumerate(leaves)}
+    header = {"format": FORMAT, "structure": str(treedef), "meta": meta}
+    arrays[META] = np.frombuffer(json.dumps(header).encode(), np.uint8)
+    atomic_write(path, lambda f: np.savez(f, **arrays))
+
+
+def _open(path: Path) -> tuple[dict, dict]:
+    if not path.exists():
+        legacy = path.with_suffix(".pkl")
+        if legacy.exists():
+            raise ArtifactError(
+                f"{legacy} is a pickle from an older jaxclass and is not loaded (a pickle can run code); "
+                f"if you made it yourself, convert it: python scripts/convert_pickle.py {legacy.parent}")
+        raise ArtifactError(f"{path}: no such file")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: data[k] for k in data.files}
+        header = json.loads(arrays.pop(META).tobytes().decode())
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile, UnicodeDecodeError) as err:
+        raise ArtifactError(f"{path}: not a readable jaxclass file (truncated or corrupted?): "
+                            f"{type(err).__name__}") from None
+    if not isinstance(header, dict) or header.get("format") != FORMAT:
+        raise ArtifactError(f"{path}: unknown file format {header.get('format') if isinstance(header, dict) else None!r}")
+    return header, arrays
+
+
+def read_meta(path: str | os.PathLike) -> dict:
+    return _open(Path(path))[0]["meta"]
+
+
+def load_tree(path: str | os.PathLike, template, leading_axis: bool = False):
+    """(tree, meta) of a `save_tree` file with `template`'s structure and leaf shapes (with
+    `leading_axis`, every leaf has one more leading axis, e.g. training seeds, of any length)."""
+    path = Path(path)
+    header, arrays = _open(path)
+    leaves_t, treedef = jax.tree_util.tree_flatten(template)
+    if header["structure"] != str(treedef) or len(arrays) != len(leaves_t):
+        raise ArtifactError(f"{path}: does not match this configuration (different parameter tree: "
+                            f"{len(arrays)} arrays for {len(leaves_t)} leaves)")
+    leaves = []
+    for i, t in enumerate(leaves_t):
+        a = arrays[f"{i:04d}"]
+        want = np.shape(t)
+        got = a.shape[1:] if leading_axis else a.shape
+        if got != want or (leading_axis and a.ndim == 0):
+            raise ArtifactError(f"{path}: array {i} has shape {a.shape}, this configuration wants "
+                                f"{('(seeds,) + ' if leading_axis else '') + str(want)}")
+        leaves.append(a)
+    return jax.tree_util.tree_unflatten(treedef, leaves), header["meta"]

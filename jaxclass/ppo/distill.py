@@ -1,0 +1,155 @@
+"""Distillation of a teacher policy into the network by DAgger (Ross et al. 2011), before PPO.
+
+Pure PPO from scratch learns this problem slowly on a CPU (docs/training.md, "Recipe"); a teacher
+that already solves part of it (the sequential single-target network, the handcrafted rule) gives
+the network a good start in a few million steps of supervised learning. Like the trainer, this
+knows neither the environment nor the network; the teacher is any policy with memory
+(`teacher_init(obs, state, env_params) -> carry`, `teacher_act(key, obs, state, env_params,
+carry) -> (action, carry)`, per episode; `jaxclass.policies.as_stateful` makes one of any policy).
+
+One update: the student and the teacher fly `num_envs` environments for `rollout_steps` steps;
+each step applies the teacher's action with probability beta (1 at the start, falling linearly to
+0 halfway through the stage, then the student flies alone: DAgger's mixture) and the student's
+Gaussian sample otherwise. Every visited observation is labelled with the teacher's action. Then
+epochs x minibatches of the loss
+    |mean - a_teacher|^2  +  NLL(a_teacher | stop_grad(mean), std)  +  vf_coef * (V - V_target)^2,
+where V_target are TD(lambda) returns of the visited steps (GAE, as in PPO). The NLL term teaches
+the std the size of the imitation error, so PPO starts exploring on the scale of what is left to
+learn; the value term gives PPO a critic that is already warm.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Callable
+
+import chex
+import jax
+import jax.numpy as jnp
+import optax
+
+from jaxclass.ppo import distribution as dist
+from jaxclass.ppo.config import PPOConfig
+from jaxclass.ppo.trainer import EPISODE_KEYS, bootstrap_gae
+
+
+@chex.dataclass
+class DistillState:
+    params: chex.ArrayTree
+    opt_state: chex.ArrayTree
+    env_state: chex.ArrayTree
+    obs: chex.ArrayTree
+    teacher_carry: chex.ArrayTree  # the teacher's memory, one per environment
+    key: chex.Array
+    update: chex.Array  # () int32
+    env_steps: chex.Array  # () int32 environment steps of this stage
+
+
+@dataclasses.dataclass(frozen=True)
+class Distiller:
+    """`init(key, params=None) -> DistillState`, `update(state) -> (state, metrics)`,
+    `update_chunk(state) -> (state, metrics stacked over the chunk)`."""
+
+    init: Callable
+    update: Callable
+    update_chunk: Callable
+
+
+def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
+    mean, log_std, value = jax.vmap(apply, in_axes=(None, 0, 0))(params, batch["features"], batch["mask"])
+    bc = jnp.mean(jnp.sum(jnp.square(mean - batch["label"]), axis=-1))
+    nll = -jnp.mean(dist.log_prob(batch["label"], jax.lax.stop_gradient(mean), log_std))
+    vf = jnp.mean(jnp.minimum(jnp.square(value - batch["target"]), vf_clip))
+    total = bc + nll + vf_coef * vf
+    return total, {"loss": total, "bc_loss": bc, "nll": nll, "vf_loss": vf}
+
+
+def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: Callable, apply: Callable,
+                   net_init: Callable, obs_dim: int, teacher_init: Callable, teacher_act: Callable) -> Distiller:
+    if config.distill_steps <= 0:
+        raise ValueError("make_distiller needs PPOConfig.distill_steps > 0")
+    n, t_len = config.num_envs, config.rollout_steps
+    optimizer = optax.chain(optax.clip_by_global_norm(config.max_grad_norm),
+                            optax.adam(config.distill_learning_rate, eps=1e-5))
+    v_apply = jax.vmap(apply, in_axes=(None, 0, 0))
+    v_teacher_init = jax.vmap(teacher_init, in_axes=(0, 0, None))
+    v_teacher_act = jax.vmap(teacher_act, in_axes=(0, 0, 0, None, 0))
+    beta_steps = 0.5 * config.distill_steps  # teacher share 1 -> 0 over the first half
+
+    def init(key, params=None) -> DistillState:
+        k_net, k_env, k_run = jax.random.split(key, 3)
+        if params is None:
+            params = net_init(k_net, obs_dim)
+        obs, env_state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(k_env, n), env_params)
+        return DistillState(params=params, opt_state=optimizer.init(params), env_state=env_state, obs=obs,
+                            teacher_carry=v_teacher_init(obs, env_state, env_params), key=k_run,
+                            update=jnp.int32(0), env_steps=jnp.int32(0))
+
+    def update(ds: DistillState):
+        beta = jnp.clip(1.0 - ds.env_steps.astype(jnp.float32) / beta_steps, 0.0, 1.0)
+
+        def body(carry, _):
+            env_state, obs, t_carry, key = carry
+            key, k_s, k_t, k_mix, k_env = jax.random.split(key, 5)
+            mean, log_std, value = v_apply(ds.params, obs.features, obs.mask)
+            label, t_carry = v_teacher_act(jax.random.split(k_t, n), obs, env_state, env_params, t_carry)
+            label = jnp.clip(label, -1.0, 1.0)
+            use_teacher = jax.random.uniform(k_mix, (n,)) < beta
+            action = jnp.where(use_teacher[:, None], label, dist.sample(k_s, mean, log_std))
+            obs2, env_state2, reward, term, trunc, info = step_batch(
+                jax.random.split(k_env, n), env_state, jnp.clip(action, -1.0, 1.0), env_params)
+            done = term | trunc
+            fresh = v_teacher_init(obs2, env_state2, env_params)
+            t_carry = jax.tree_util.tree_map(
+                lambda a, b: jnp.where(done.reshape(done.shape + (1,) * (a.ndim - 1)), a, b), fresh, t_carry)
+            final = info["final_obs"]
+            final_value = jax.lax.cond(jnp.any(trunc), lambda: v_apply(ds.params, final.features, final.mask)[2],
+                                       lambda: jnp.zeros_like(value))
+            d = done.astype(jnp.float32)
+            episode = {k: jnp.sum(d * info[k]) for k in EPISODE_KEYS if k in info}
+            episode["episodes"] = jnp.sum(d)
+            out = dict(features=obs.features, mask=obs.mask, label=label, value=value, reward=reward, term=term,
+                       trunc=trunc, final_value=final_value, teacher=use_teacher.astype(jnp.float32))
+            return (env_state2, obs2, t_carry, key), (out, episode)
+
+        (env_state, obs, t_carry, key), (traj, episode) = jax.lax.scan(
+            body, (ds.env_state, ds.obs, ds.teacher_carry, ds.key), None, length=t_len)
+        last_value = v_apply(ds.params, obs.features, obs.mask)[2]
+        _, target = bootstrap_gae(traj, last_value, config)
+        flat = lambda x: x.reshape((n * t_len,) + x.shape[2:])
+        batch = {"features": flat(traj["features"]), "mask": flat(traj["mask"]), "label": flat(traj["label"]),
+                 "target": flat(target)}
+        key, k_epochs = jax.random.split(key)
+        nb, mb = config.num_minibatches, config.minibatch_size
+
+        def epoch(carry, k):
+            idx = jax.random.permutation(k, n * t_len)[: nb * mb].reshape(nb, mb)
+
+            def minibatch(carry, i):
+                params, opt_state = carry
+                b = jax.tree_util.tree_map(lambda x: x[i], batch)
+                grads, aux = jax.grad(distill_loss, has_aux=True)(params, apply, b, config.vf_coef, config.vf_clip)
+                updates, opt_state = optimizer.update(grads, opt_state, params)
+                return (optax.apply_updates(params, updates), opt_state), aux
+
+            return jax.lax.scan(minibatch, carry, idx)
+
+        (params, opt_state), aux = jax.lax.scan(epoch, (ds.params, ds.opt_state),
+                                                jax.random.split(k_epochs, config.num_epochs))
+        metrics = jax.tree_util.tree_map(jnp.mean, aux)
+        episode = jax.tree_util.tree_map(jnp.sum, episode)
+        episodes = jnp.maximum(episode["episodes"], 1.0)
+        metrics.update(beta=beta, teacher_share=jnp.mean(traj["teacher"]), episodes=episode["episodes"],
+                       reward_mean=jnp.mean(traj["reward"]), value_mean=jnp.mean(traj["value"]))
+        for k in EPISODE_KEYS:
+            if k in episode:
+                metrics[k] = jnp.where(episode["episodes"] > 0, episode[k] / episodes, jnp.nan)
+        new = ds.replace(params=params, opt_state=opt_state, env_state=env_state, obs=obs, teacher_carry=t_carry,
+                         key=key, update=ds.update + 1, env_steps=ds.env_steps + n * t_len)
+        metrics["env_steps"] = new.env_steps
+        return new, metrics
+
+    def update_chunk(ds: DistillState):
+        return jax.lax.scan(lambda s, _: update(s), ds, None, length=config.updates_per_chunk)
+
+    return Distiller(init=init, update=update, update_chunk=update_chunk)

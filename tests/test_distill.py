@@ -1,0 +1,128 @@
+"""Distillation by DAgger (jaxclass/ppo/distill.py): the student learns the teacher's actions, the
+teacher's share of control falls as scheduled, and the training CLI runs it before PPO with exact
+resume across the stage boundary."""
+
+import json
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from jaxclass import nets, train
+from jaxclass.ppo import Phase, PPOConfig, checkpoint
+from jaxclass.ppo.distill import make_distiller
+from jaxclass.rollout import run_episodes, run_network_episodes
+from jaxclass.policies import network_policies
+from jaxclass.sim import EnvParams, reset, step_batch
+
+TARGET = jnp.array([0.6, -0.4, 0.3])
+
+
+def constant_teacher():
+    """A teacher whose action does not depend on the observation (the student must learn it), with
+    a memory that counts the steps of its episode (it must restart with every episode)."""
+    init = lambda obs, state, params: jnp.int32(0)
+    act = lambda key, obs, state, params, c: (TARGET, c + 1)
+    return init, act
+
+
+@pytest.fixture(scope="module")
+def distilled():
+    config = PPOConfig(phases=(Phase(10**5, 1, 3),), num_envs=16, rollout_steps=16, minibatch_size=64, num_epochs=2,
+                       updates_per_chunk=12, teacher="handcrafted", distill_steps=12 * 256,
+                       distill_learning_rate=1e-2)
+    # episodes of 50 steps, never ended early (nothing is ever classified)
+    env = EnvParams(min_targets=1, max_targets=3, max_steps=50, min_area_px=1e12)
+    net_init, apply = nets.make("deepsets")
+    t_init, t_act = constant_teacher()
+    d = make_distiller(config, env, reset, step_batch, apply, net_init, env.obs_dim, t_init, t_act)
+    ds = jax.jit(d.init)(jax.random.PRNGKey(0))
+    ds, metrics = jax.jit(d.update_chunk)(ds)
+    return config, env, apply, ds, jax.tree_util.tree_map(np.asarray, metrics)
+
+
+def test_student_learns_the_teacher_action(distilled):
+    _, env, apply, ds, metrics = distilled
+    assert metrics["bc_loss"][-1] < 0.1 * metrics["bc_loss"][0]
+    obs, _ = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(5), 32), env)
+    mean, log_std, _ = jax.vmap(apply, in_axes=(None, 0, 0))(ds.params, obs.features, obs.mask)
+    np.testing.assert_allclose(np.asarray(mean), np.broadcast_to(np.asarray(TARGET), mean.shape), atol=0.1)
+    # the NLL term shrinks the std towards the (small) imitation error
+    assert float(jnp.mean(log_std)) < -0.5 - 0.2
+    assert np.all(np.isfinite(metrics["loss"]))
+
+
+def test_teacher_share_falls_to_zero_halfway(distilled):
+    config, *_, metrics = distilled
+    beta = metrics["beta"]
+    steps_before = np.arange(len(beta)) * config.steps_per_update
+    np.testing.assert_allclose(beta, np.clip(1 - steps_before / (0.5 * config.distill_steps), 0, 1), atol=1e-6)
+    assert metrics["teacher_share"][0] == 1.0 and metrics["teacher_share"][-1] == 0.0
+    assert 0.0 < metrics["teacher_share"][3] < 1.0
+
+
+def test_teacher_memory_restarts_with_each_episode(distilled):
+    config, *_, ds, _ = distilled
+    steps = config.updates_per_chunk * config.rollout_steps  # 192 steps of 50-step episodes
+    np.testing.assert_array_equal(np.asarray(ds.teacher_carry), np.full(config.num_envs, steps % 50))
+
+
+def test_network_episodes_match_run_episodes():
+    env = EnvParams(min_targets=3, max_targets=3)
+    init, _ = nets.make("deepsets")
+    params = init(jax.random.PRNGKey(1), env.obs_dim)
+    a = run_network_episodes(jax.random.PRNGKey(2), "deepsets", params, env, 4)
+    stacked = jax.tree_util.tree_map(lambda x: x[None], params)
+    b = run_episodes(jax.random.PRNGKey(2), network_policies("deepsets", stacked)[0], env, 4, True)
+    np.testing.assert_array_equal(np.asarray(a["classified_series"]), np.asarray(b["classified_series"]))
+    np.testing.assert_allclose(np.asarray(a["episode_return"]), np.asarray(b["episode_return"]), rtol=1e-5)
+
+
+# test_train_cli's TINY plus distillation: the PPO phase's compilation is shared with those tests
+TINY = PPOConfig(phases=(Phase(4 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256, num_epochs=1,
+                 updates_per_chunk=1, network="deepsets", teacher="handcrafted", distill_steps=2 * 512)
+
+
+def _params(out):
+    return checkpoint.load(out / "checkpoint.npz", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
+
+
+def test_cli_distills_then_trains_and_resumes_exactly(tmp_path):
+    full = tmp_path / "full"
+    lines = []
+    train.run(TINY, full, log=lambda msg, **_: lines.append(msg))
+    rows = [json.loads(x) for x in (full / "metrics.jsonl").read_text().splitlines()]
+    assert [r["phase"] for r in rows] == [0, 0, 1, 1, 1, 1]
+    assert "bc_loss" in rows[0] and "pg_loss" in rows[2]
+    assert sum(m.startswith("[distill") for m in lines) == 2
+
+    cut = tmp_path / "cut"
+    seen = []
+
+    def interrupt_after_distill(msg, **_):
+        seen.append(msg)
+        if sum(m.startswith("[distill") for m in seen) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        train.run(TINY, cut, log=interrupt_after_distill)
+    assert checkpoint.read_meta(cut / "checkpoint.npz")["phase"] == -1
+    train.run(TINY, cut, resume=True, log=lambda *a, **k: None)
+    for x, y in zip(jax.tree_util.tree_leaves(_params(full)), jax.tree_util.tree_leaves(_params(cut))):
+        np.testing.assert_allclose(np.asarray(x), np.asarray(y), rtol=1e-6, atol=1e-7)
+
+
+def test_teacher_must_be_named():
+    with pytest.raises(ValueError, match="PPOConfig.teacher must name a policy"):
+        PPOConfig(distill_steps=100)
+    with pytest.raises(ValueError, match="PPOConfig.teacher must be 'handcrafted' or a shipped policy"):
+        train.build_distill(PPOConfig(teacher="nobody", distill_steps=100, phases=(Phase(100, 1, 2),)))
+
+
+def test_cli_unknown_teacher_exits_2():
+    import subprocess
+    import sys
+    p = subprocess.run([sys.executable, "-m", "jaxclass.train", "--teacher", "nobody", "--distill-steps", "100"],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2 and "PPOConfig.teacher must be 'handcrafted' or a shipped policy" in p.stderr
