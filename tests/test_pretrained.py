@@ -14,7 +14,7 @@ from jaxclass.sim import EnvParams
 # % of targets classified by the end (100 s) of the fixed episodes below, a little under what each
 # shipped policy reaches today (docs/results.md); a change that breaks a policy or the simulator
 # under it drops below.
-THRESHOLDS = {"attention": 70.0, "deepsets": 77.0, "lstm": 17.0, "single_target": 92.0}  # today: 75.8, 82.5, 22.5, 95.8
+THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "lstm": 17.0, "single_target": 92.0}  # today: 99.2, 82.5, 22.5, 95.8
 EPISODES = EnvParams(min_targets=5, max_targets=5)
 
 

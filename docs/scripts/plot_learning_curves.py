@@ -31,7 +31,8 @@ def main() -> int:
         steps = np.array([c[0] for c in curve]) / 1e6
         for ax, i in zip(axes, (1, 2)):
             ax.plot(steps, smooth([c[i] for c in curve]) * (100 if i == 2 else 1), label=path.stem)
-        ends = np.cumsum([p["steps"] for p in meta["config"]["phases"]])[:-1] / 1e6
+        stages = [meta["config"].get("distill_steps", 0)] + [p["steps"] for p in meta["config"]["phases"]]
+        ends = np.cumsum([s for s in stages if s])[:-1] / 1e6
         for e in ends:
             for ax in axes:
                 ax.axvline(e, color="grey", ls=":", lw=1)
@@ -41,7 +42,8 @@ def main() -> int:
         ax.set_xlabel("env steps (millions)")
         ax.grid(alpha=0.3)
     axes[1].legend()
-    fig.suptitle("training curves (moving mean over 15 updates; dotted: start of the 1-6 target fine-tuning)")
+    fig.suptitle("training curves (moving mean over 15 updates; dotted: a new phase: 1-6 target fine-tuning, "
+                 "or PPO after distillation)")
     out = ROOT / "docs" / "results" / "learning_curves.png"
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=90)
