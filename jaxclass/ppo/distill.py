@@ -30,7 +30,7 @@ import optax
 
 from jaxclass.ppo import distribution as dist
 from jaxclass.ppo.config import PPOConfig
-from jaxclass.ppo.trainer import EPISODE_KEYS, bootstrap_gae
+from jaxclass.ppo.trainer import EPISODE_KEYS, bootstrap_gae, minibatch_epochs
 
 
 @chex.dataclass
@@ -120,22 +120,8 @@ def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: C
         batch = {"features": flat(traj["features"]), "mask": flat(traj["mask"]), "label": flat(traj["label"]),
                  "target": flat(target)}
         key, k_epochs = jax.random.split(key)
-        nb, mb = config.num_minibatches, config.minibatch_size
-
-        def epoch(carry, k):
-            idx = jax.random.permutation(k, n * t_len)[: nb * mb].reshape(nb, mb)
-
-            def minibatch(carry, i):
-                params, opt_state = carry
-                b = jax.tree_util.tree_map(lambda x: x[i], batch)
-                grads, aux = jax.grad(distill_loss, has_aux=True)(params, apply, b, config.vf_coef, config.vf_clip)
-                updates, opt_state = optimizer.update(grads, opt_state, params)
-                return (optax.apply_updates(params, updates), opt_state), aux
-
-            return jax.lax.scan(minibatch, carry, idx)
-
-        (params, opt_state), aux = jax.lax.scan(epoch, (ds.params, ds.opt_state),
-                                                jax.random.split(k_epochs, config.num_epochs))
+        loss = lambda p, b: distill_loss(p, apply, b, config.vf_coef, config.vf_clip)
+        (params, opt_state), aux = minibatch_epochs(k_epochs, ds.params, ds.opt_state, batch, loss, optimizer, config)
         metrics = jax.tree_util.tree_map(jnp.mean, aux)
         episode = jax.tree_util.tree_map(jnp.sum, episode)
         episodes = jnp.maximum(episode["episodes"], 1.0)

@@ -50,6 +50,30 @@ def bootstrap_gae(traj: dict, last_value, config: PPOConfig):
                config.gae_lambda)
 
 
+def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer, config: PPOConfig):
+    """`config.num_epochs` passes over `batch` (leading axis num_envs * rollout_steps), each in
+    `num_minibatches` shuffled minibatches of `minibatch_size`: gradient of `loss_fn(params,
+    minibatch) -> (loss, aux)`, optimiser step. Returns ((params, opt_state), aux stacked
+    (epochs, minibatches)) with the gradient's global norm added to aux."""
+    nb, mb = config.num_minibatches, config.minibatch_size
+    num_samples = config.steps_per_update
+
+    def epoch(carry, k):
+        idx = jax.random.permutation(k, num_samples)[: nb * mb].reshape(nb, mb)
+
+        def minibatch(carry, i):
+            params, opt_state = carry
+            b = jax.tree_util.tree_map(lambda x: x[i], batch)
+            grads, aux = jax.grad(loss_fn, has_aux=True)(params, b)
+            updates, opt_state = optimizer.update(grads, opt_state, params)
+            aux["grad_norm"] = jnp.sqrt(sum(jnp.sum(jnp.square(g)) for g in jax.tree_util.tree_leaves(grads)))
+            return (optax.apply_updates(params, updates), opt_state), aux
+
+        return jax.lax.scan(minibatch, carry, idx)
+
+    return jax.lax.scan(epoch, (params, opt_state), jax.random.split(key, config.num_epochs))
+
+
 def make_optimizer(config: PPOConfig) -> optax.GradientTransformation:
     return optax.chain(optax.clip_by_global_norm(config.max_grad_norm), optax.adam(config.learning_rate, eps=1e-5))
 
@@ -119,24 +143,9 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                       log_prob=flat(traj["log_prob"]), old_mean=flat(traj["mean"]), old_log_std=flat(traj["log_std"]),
                       advantage=flat(adv), target=flat(target))
         key, k_epochs = jax.random.split(ts.key)
-        nb, mb = config.num_minibatches, config.minibatch_size
-
-        def epoch(carry, k):
-            idx = jax.random.permutation(k, n * t_len)[: nb * mb].reshape(nb, mb)
-
-            def minibatch(carry, i):
-                params, opt_state = carry
-                b = jax.tree_util.tree_map(lambda x: x[i], batch)
-                grads, aux = jax.grad(ppo_loss, has_aux=True)(
-                    params, apply, b, ts.kl_coef, config.clip_eps, config.vf_coef, config.vf_clip, config.ent_coef)
-                updates, opt_state = optimizer.update(grads, opt_state, params)
-                aux["grad_norm"] = jnp.sqrt(sum(jnp.sum(jnp.square(g)) for g in jax.tree_util.tree_leaves(grads)))
-                return (optax.apply_updates(params, updates), opt_state), aux
-
-            return jax.lax.scan(minibatch, carry, idx)
-
-        (params, opt_state), aux = jax.lax.scan(epoch, (ts.params, ts.opt_state),
-                                                jax.random.split(k_epochs, config.num_epochs))
+        loss = lambda p, b: ppo_loss(p, apply, b, ts.kl_coef, config.clip_eps, config.vf_coef, config.vf_clip,
+                                     config.ent_coef)
+        (params, opt_state), aux = minibatch_epochs(k_epochs, ts.params, ts.opt_state, batch, loss, optimizer, config)
         kl_last_epoch = jnp.mean(aux["kl"][-1])  # RLlib: the KL of the last pass over the batch
         metrics = jax.tree_util.tree_map(jnp.mean, aux)
         metrics.update(kl_coef=ts.kl_coef, kl_last_epoch=kl_last_epoch, reward_mean=jnp.mean(traj["reward"]),
