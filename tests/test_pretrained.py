@@ -14,7 +14,8 @@ from jaxclass.sim import EnvParams
 # % of targets classified by the end (100 s) of the fixed episodes below, a little under what each
 # shipped policy reaches today (docs/results.md); a change that breaks a policy or the simulator
 # under it drops below.
-THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "lstm": 17.0, "single_target": 92.0}  # today: 99.2, 82.5, 22.5, 95.8
+THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "deepsets_distill": 95.0, "lstm": 17.0, "single_target": 92.0}
+# today: attention 99.2, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8
 EPISODES = EnvParams(min_targets=5, max_targets=5)
 
 
