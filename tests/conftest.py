@@ -68,6 +68,19 @@ def make_state(params: EnvParams, drone_pos=(25.0, 25.0), drone_yaw=0.0, targets
     )
 
 
+def interrupt_after(prefix: str, count: int):
+    """A `log` for `jaxclass.train.run` that raises KeyboardInterrupt (a Ctrl-C) at the `count`-th
+    progress line starting with `prefix`."""
+    seen = []
+
+    def log(msg, **_):
+        seen.append(msg)
+        if sum(m.startswith(prefix) for m in seen) == count:
+            raise KeyboardInterrupt
+
+    return log
+
+
 @pytest.fixture
 def build_state():
     return make_state

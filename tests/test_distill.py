@@ -9,6 +9,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from conftest import interrupt_after
 from jaxclass import nets, train
 from jaxclass.ppo import Phase, PPOConfig, checkpoint
 from jaxclass.ppo.distill import make_distiller
@@ -98,15 +99,8 @@ def test_cli_distills_then_trains_and_resumes_exactly(tmp_path):
     assert sum(m.startswith("[distill") for m in lines) == 2
 
     cut = tmp_path / "cut"
-    seen = []
-
-    def interrupt_after_distill(msg, **_):
-        seen.append(msg)
-        if sum(m.startswith("[distill") for m in seen) == 2:
-            raise KeyboardInterrupt
-
     with pytest.raises(KeyboardInterrupt):
-        train.run(TINY, cut, log=interrupt_after_distill)
+        train.run(TINY, cut, log=interrupt_after("[distill", 2))
     assert checkpoint.read_meta(cut / "checkpoint.npz")["phase"] == -1
     train.run(TINY, cut, resume=True, log=lambda *a, **k: None)
     for x, y in zip(jax.tree_util.tree_leaves(_params(full)), jax.tree_util.tree_leaves(_params(cut))):

@@ -9,6 +9,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from conftest import interrupt_after
 from jaxclass import train
 from jaxclass.ppo import Phase, PPOConfig, checkpoint
 
@@ -31,15 +32,8 @@ def test_run_folder_and_exact_resume(tmp_path):
         assert key in rows[0]
 
     cut = tmp_path / "cut"
-    lines = []
-
-    def interrupt_after_two(msg, **_):
-        lines.append(msg)
-        if sum(m.startswith("[phase") for m in lines) == 2:
-            raise KeyboardInterrupt
-
     with pytest.raises(KeyboardInterrupt):
-        train.run(TINY, cut, log=interrupt_after_two)
+        train.run(TINY, cut, log=interrupt_after("[phase", 2))
     assert checkpoint.read_meta(cut / "checkpoint.npz")["total_updates"] == 2
     train.run(TINY, cut, resume=True, log=lambda *a, **k: None)
     a, b = _params(full), _params(cut)
