@@ -27,11 +27,14 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from jaxclass import nets
+from jaxclass import launch, nets
 from jaxclass.policies import as_stateful, save_policy, teacher_policy
+from jax.sharding import PartitionSpec as P
+
 from jaxclass.ppo import PRESETS, Phase, PPOConfig, checkpoint, make_trainer
-from jaxclass.ppo.distill import make_distiller
-from jaxclass.ppo.sharding import data_mesh, shard_train_state
+from jaxclass.ppo.distill import DistillState, make_distiller
+from jaxclass.ppo.sharding import DATA, data_mesh, place, shard_stage, state_specs, to_host
+from jaxclass.ppo.trainer import TrainState
 from jaxclass.sim import EnvParams, reset, step_batch
 
 CHECKPOINT = "checkpoint.npz"
@@ -52,10 +55,12 @@ def updates_in(config: PPOConfig, phase: Phase) -> int:
 
 
 def build(config: PPOConfig, phase: Phase):
-    """Jitted, seed-vmapped init and chunk functions of one phase (cached: a resumed or repeated
-    run in the same process reuses the compilations)."""
+    """Jitted, seed-vmapped `(fresh, init, chunk)` of one PPO phase over all devices (cached: a
+    resumed or repeated run in the same process reuses the compilations). `fresh(keys, params=None)`
+    starts a learner (or a new optimiser on `params`), `init(keys, params, opt_state, kl_coef,
+    update, env_steps)` starts new episodes for a kept learner, `chunk(state) -> (state, metrics)`."""
     # the PPO phases do not depend on the distillation settings: one compilation with or without them
-    return _build(config.replace(teacher="", distill_steps=0), phase, step_batch)
+    return _build(config.replace(teacher="", distill_steps=0), phase, step_batch, jax.device_count())
 
 
 def distill_phase(config: PPOConfig) -> Phase:
@@ -64,31 +69,73 @@ def distill_phase(config: PPOConfig) -> Phase:
 
 
 def build_distill(config: PPOConfig):
-    """Jitted, seed-vmapped init and chunk functions of the distillation stage (cached)."""
-    return _build_distill(config, step_batch)
+    """Jitted, seed-vmapped `(fresh, chunk)` of the distillation stage over all devices (cached)."""
+    return _build_distill(config, step_batch, jax.device_count())
+
+
+def _over_devices(num_devices: int, state_cls, fns: dict) -> dict:
+    """Each `(fn, in_specs, out_specs)` jitted: as it is on one device, under `shard_map` over the
+    data mesh on several (specs name "state" for the state's own layout)."""
+    if num_devices == 1:
+        return {name: jax.jit(fn) for name, (fn, _, _) in fns.items()}
+    mesh = data_mesh()
+    st = state_specs(state_cls)
+    sub = lambda spec: st if spec == "state" else (tuple(sub(x) for x in spec) if isinstance(spec, tuple)
+                                                   and not isinstance(spec, P) else spec)
+    return {name: jax.jit(shard_stage(fn, mesh, sub(i), sub(o))) for name, (fn, i, o) in fns.items()}
 
 
 @functools.lru_cache(maxsize=4)
-def _build_distill(config: PPOConfig, env_step_batch):
+def _build_distill(config: PPOConfig, env_step_batch, num_devices: int):
     net_init, apply = nets.make(config.network)
     env_params = env_params_for(config, distill_phase(config))
     teacher_init, teacher_act = as_stateful(teacher_policy(config.teacher))
     d = make_distiller(config, env_params, reset, env_step_batch, apply, net_init, env_params.obs_dim,
-                       teacher_init, teacher_act)
-    return jax.jit(jax.vmap(lambda k: d.init(k))), jax.jit(jax.vmap(d.update_chunk))
+                       teacher_init, teacher_act, axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
+    f = _over_devices(num_devices, DistillState, {
+        "fresh": (over_seeds(lambda k: d.init(k), config.num_seeds), (P(),), "state"),
+        "chunk": (over_seeds(d.update_chunk, config.num_seeds), ("state",), ("state", P()))})
+    return _host_args(f["fresh"]), f["chunk"]
 
 
 @functools.lru_cache(maxsize=16)
-def _build(config: PPOConfig, phase: Phase, env_step_batch):
+def _build(config: PPOConfig, phase: Phase, env_step_batch, num_devices: int):
     # the flat mlp is tied to one observation size; the set networks are not
     net_config = nets.MLPConfig(max_targets=phase.max_targets) if config.network == "mlp" else None
     net_init, apply = nets.make(config.network, net_config)
     env_params = env_params_for(config, phase)
-    tr = make_trainer(config, env_params, reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch)
-    init = jax.jit(jax.vmap(tr.init, in_axes=(0, 0, 0, 0, 0, 0)))
-    fresh = jax.jit(jax.vmap(lambda k, params=None: tr.init(k, params)))  # new learner, or new optimiser on params
-    chunk = jax.jit(jax.vmap(tr.update_chunk))
-    return fresh, init, chunk
+    tr = make_trainer(config, env_params, reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch,
+                      axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
+    s = config.num_seeds
+    f = _over_devices(num_devices, TrainState, {
+        "fresh": (over_seeds(lambda k: tr.init(k), s), (P(),), "state"),  # a new learner
+        "fresh_on": (over_seeds(lambda k, params: tr.init(k, params), s), (P(), P()), "state"),  # new optimiser on params
+        "init": (over_seeds(tr.init, s), (P(),) * 6, "state"),  # kept learner, new episodes
+        "chunk": (over_seeds(tr.update_chunk, s), ("state",), ("state", P()))})
+    fresh, fresh_on = _host_args(f["fresh"]), _host_args(f["fresh_on"])
+    return (lambda keys, params=None: fresh(keys) if params is None else fresh_on(keys, params)), \
+        _host_args(f["init"]), f["chunk"]
+
+
+def over_seeds(fn, num_seeds: int):
+    """`fn` mapped over a leading seeds axis of every argument and output. One seed: the axis is
+    squeezed and restored around the plain function rather than vmapped (a size-1 vmap measured 20%
+    slower: XLA:CPU keeps the unit batch dimension in every matmul)."""
+    if num_seeds > 1:
+        return jax.vmap(fn)
+    one = lambda tree: jax.tree_util.tree_map(lambda x: x[0], tree)
+    return lambda *args: jax.tree_util.tree_map(lambda x: x[None], fn(*(one(a) for a in args)))
+
+
+def _host_args(fn):
+    """Keys and counters passed as host values (replicated on every process)."""
+    def host(a):
+        if jax.process_count() > 1 and isinstance(a, jax.Array) and not isinstance(a, jax.core.Tracer) \
+                and len(a.devices()) == 1:
+            return np.asarray(a)
+        return a
+
+    return lambda *args: fn(*map(host, args))
 
 
 def seed_keys(config: PPOConfig, phase_index: int):
@@ -126,6 +173,15 @@ def make_parser() -> argparse.ArgumentParser:
     ap.add_argument("--config", type=Path, help="JSON file of PPOConfig fields")
     ap.add_argument("--out", type=Path, help="run folder (default runs/<preset>-<time>)")
     ap.add_argument("--resume", type=Path, help="continue the run in this folder")
+    ap.add_argument("--stop-after", type=int, metavar="UPDATES",
+                    help="stop after this many updates (checkpointed; continue with --resume), e.g. to fit a time slot")
+    par = ap.add_argument_group("processes (docs/training.md, \"Several processes and hosts\")")
+    par.add_argument("--local-processes", type=int, default=1,
+                     help="start this many processes on this machine, each on its own share of the CPU cores")
+    par.add_argument("--cpu-cores", metavar="LIST", help="pin this process to these CPU cores, e.g. 0 or 0,2-3")
+    par.add_argument("--coordinator", help=f"HOST:PORT of process 0 of a multi-process job (or ${launch.ENV_COORDINATOR})")
+    par.add_argument("--num-processes", type=int, help=f"processes in the job (or ${launch.ENV_NUM_PROCESSES})")
+    par.add_argument("--process-id", type=int, help=f"this process's index, 0 writes the run folder (or ${launch.ENV_PROCESS_ID})")
     fields = ap.add_argument_group("PPOConfig fields (override preset and --config)")
     for f in dataclasses.fields(PPOConfig):
         flag = "--" + f.name.replace("_", "-")
@@ -191,41 +247,58 @@ def _stage(config: PPOConfig, phase_i: int):
     return (phase,) + build(config, phase)
 
 
-def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=None) -> dict:
+def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=None,
+        stop_after: int | None = None) -> dict:
     """Train `config` into run folder `out` (or continue it). `on_chunk(state, phase_index,
-    total_steps)` is called after every chunk (phase_index -1 during distillation)."""
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
+    total_steps)` is called after every chunk (phase_index -1 during distillation). With
+    `stop_after`, stop (checkpointed, resumable) once this call has done that many updates.
+
+    Uses every device `jax.devices()` lists (all processes' after `jax.distributed.initialize`):
+    the environments are split over them (`jaxclass.ppo.sharding`). With several processes every
+    process calls `run` with the same arguments; only process 0 logs and writes the run folder."""
+    main_process = jax.process_index() == 0
+    if not main_process:
+        log = lambda *a, **k: None
+    num_devices = jax.device_count()
+    mesh = data_mesh() if num_devices > 1 else None
+    if main_process:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
     metrics_path = out / "metrics.jsonl"
     phase_i, update_in_phase, total_updates, total_steps = (-1 if config.distill_steps else 0), 0, 0, 0
     ts = None
     if resume:
         phase_i = checkpoint.read_meta(out / CHECKPOINT)["phase"]
         _, fresh, _, _ = _stage(config, phase_i)
-        ts, meta = checkpoint.load(out / CHECKPOINT, fresh(seed_keys(config, phase_i)))
+        template = jax.eval_shape(fresh, seed_keys(config, phase_i))
+        ts, meta = checkpoint.load(out / CHECKPOINT, template)
+        if mesh is not None:
+            ts = place(ts, mesh, state_specs(type(template)))
         update_in_phase, total_updates, total_steps = meta["update_in_phase"], meta["total_updates"], meta["total_steps"]
-        lines = metrics_path.read_text().splitlines()[:total_updates] if metrics_path.exists() else []
-        metrics_path.write_text("".join(line + "\n" for line in lines))  # drop rows past the checkpoint
+        if main_process:
+            lines = metrics_path.read_text().splitlines()[:total_updates] if metrics_path.exists() else []
+            metrics_path.write_text("".join(line + "\n" for line in lines))  # drop rows past the checkpoint
         log(f"resuming {out} at phase {phase_i + 1}, update {total_updates}, {total_steps:,} env steps")
-    elif metrics_path.exists():
+    elif metrics_path.exists() and main_process:
         metrics_path.unlink()
 
     stages = ((distill_phase(config),) if config.distill_steps else ()) + config.phases
     total_planned = sum(updates_in(config, p) * config.steps_per_update for p in stages)
+    procs = f", {jax.process_count()} processes" if jax.process_count() > 1 else ""
     log(f"jaxclass.train: {config.network} policy, {config.num_seeds} seed(s), {total_planned:,} env steps "
         f"in {len(config.phases)} phase(s){f' after distilling {config.teacher!r}' if config.distill_steps else ''}, "
         f"{config.steps_per_update:,} steps/update; "
-        f"JAX {jax.__version__} on {jax.default_backend()} ({jax.local_device_count()} device(s)); run folder {out}")
+        f"JAX {jax.__version__} on {jax.default_backend()} ({num_devices} device(s){procs}); run folder {out}")
 
     def save(ts, phase_i, update_in_phase):
-        checkpoint.save(out / CHECKPOINT, ts, {"phase": phase_i, "update_in_phase": update_in_phase,
-                                               "total_updates": total_updates, "total_steps": total_steps})
+        host = to_host(ts) if num_devices > 1 else ts  # collective with several processes: all call it
+        if main_process:
+            checkpoint.save(out / CHECKPOINT, host, {"phase": phase_i, "update_in_phase": update_in_phase,
+                                                     "total_updates": total_updates, "total_steps": total_steps,
+                                                     "devices": num_devices})
 
-    mesh = data_mesh()
-    if config.num_envs % mesh.devices.size:
-        raise ValueError(f"PPOConfig.num_envs ({config.num_envs}) must be a multiple of the number of devices "
-                         f"({mesh.devices.size}) to shard the environments over them")
     t_start, steps_at_start = None, total_steps  # the rate is counted from the end of the first chunk
+    updates_at_start = total_updates
     try:
         while phase_i < len(config.phases):
             phase, fresh, init, chunk = _stage(config, phase_i)
@@ -237,24 +310,23 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
             elif update_in_phase == 0:  # new phase: keep the learner, start new episodes
                 ts = init(seed_keys(config, phase_i), ts.params, ts.opt_state, ts.kl_coef, ts.update,
                           jnp.zeros_like(ts.env_steps))
-            if mesh.devices.size > 1:
-                ts = shard_train_state(ts, mesh)
             while update_in_phase < n_updates:
                 t0 = time.perf_counter()
                 new_ts, metrics = chunk(ts)
-                rows = _host_metrics(metrics)  # blocks until the chunk is done
+                rows = _host_metrics(to_host(metrics))  # blocks until the chunk is done
                 dt = time.perf_counter() - t0
                 if not all(r["loss"] is not None and math.isfinite(r["loss"]) for r in rows):
                     raise NonFiniteLoss(f"non-finite loss at update {total_updates + 1}-{total_updates + len(rows)}")
                 take = min(len(rows), n_updates - update_in_phase)  # the last chunk may overshoot the phase
                 ts = new_ts
-                with open(metrics_path, "a") as f:
-                    for r in rows[:take]:
-                        total_updates += 1
-                        total_steps += config.steps_per_update
-                        r.update(update=total_updates, phase=phase_i + 1, total_env_steps=total_steps,  # 0: distillation
-                                 steps_per_s=len(rows) * config.steps_per_update * config.num_seeds / dt)
-                        f.write(json.dumps(r) + "\n")
+                for r in rows[:take]:
+                    total_updates += 1
+                    total_steps += config.steps_per_update
+                    r.update(update=total_updates, phase=phase_i + 1, total_env_steps=total_steps,  # 0: distillation
+                             steps_per_s=len(rows) * config.steps_per_update * config.num_seeds / dt)
+                if main_process:
+                    with open(metrics_path, "a") as f:
+                        f.write("".join(json.dumps(r) + "\n" for r in rows[:take]))
                 update_in_phase += take
                 save(ts, phase_i, update_in_phase)
                 last = rows[take - 1]
@@ -271,17 +343,24 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
                     f"return {_fmt(last.get('episode_return'), '8.1f')}  "
                     f"classified {_fmt(None if last.get('classified_fraction') is None else 100 * last['classified_fraction'], '5.1f')}%  "
                     f"{loss}  ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}", flush=True)
-                if on_chunk is not None:
+                if on_chunk is not None and main_process:
                     on_chunk(ts, phase_i, total_steps)
+                if stop_after is not None and total_updates - updates_at_start >= stop_after:
+                    log(f"stopped after {total_updates - updates_at_start} updates (--stop-after); checkpoint in "
+                        f"{out / CHECKPOINT}; continue with --resume {out}")
+                    return {"stopped": True, "total_updates": total_updates}
             phase_i += 1
             update_in_phase = 0
     except KeyboardInterrupt:
-        if ts is not None:
+        if ts is not None and jax.process_count() == 1:  # several processes: the last chunk's checkpoint stands
             save(ts, phase_i, update_in_phase)
         log(f"\ninterrupted: checkpoint of update {total_updates} kept in {out / CHECKPOINT}; "
             f"continue with --resume {out}")
         raise
-    save_policy(out / POLICY, config.network, EnvParams().obs_dim, ts.params)
+    params = to_host(ts.params)
+    if not main_process:
+        return {}
+    save_policy(out / POLICY, config.network, EnvParams().obs_dim, params)
     rows = [json.loads(line) for line in metrics_path.read_text().splitlines()]
     plot_learning_curve(rows, out / "learning_curve.png", config)
     summary = summarise(rows)
@@ -345,8 +424,26 @@ def plot_learning_curve(rows: list[dict], path: Path, config: PPOConfig) -> None
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
     ap = make_parser()
     args = ap.parse_args(argv)
+    try:
+        job = launch.settings_from(args.coordinator, args.num_processes, args.process_id)
+    except ValueError as err:
+        ap.error(str(err))
+    if args.stop_after is not None and args.stop_after < 1:
+        ap.error(f"--stop-after must be at least 1, got {args.stop_after}")
+    if not 1 <= args.local_processes <= 1024:
+        ap.error(f"--local-processes must be in [1, 1024], got {args.local_processes}")
+    if args.local_processes > 1 and job is not None:
+        ap.error("--local-processes starts its own job; do not combine it with --coordinator/--num-processes")
+    if args.cpu_cores is not None:
+        try:
+            os.sched_setaffinity(0, launch.parse_cores(args.cpu_cores))  # before JAX starts its threads
+        except ValueError as err:
+            ap.error(str(err))
+    if job is not None:
+        launch.initialize(*job)  # before any other JAX work
     if args.resume is not None:
         if not (args.resume / "config.json").exists():
             ap.error(f"--resume {args.resume}: no config.json there (not a run folder)")
@@ -363,11 +460,19 @@ def main(argv: list[str] | None = None) -> int:
         config = config_from_args(args, ap)
         out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
         resume = False
+    if args.local_processes > 1:
+        for name in ("num_envs", "minibatch_size"):
+            if getattr(config, name) % args.local_processes:
+                ap.error(f"PPOConfig.{name} ({getattr(config, name)}) must be a multiple of --local-processes "
+                         f"({args.local_processes})")
+        return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),
+                                  args.local_processes)
     devices = jax.device_count()
-    if config.num_envs % devices:
-        ap.error(f"PPOConfig.num_envs ({config.num_envs}) must be a multiple of the number of devices ({devices})")
+    for name in ("num_envs", "minibatch_size"):
+        if getattr(config, name) % devices:
+            ap.error(f"PPOConfig.{name} ({getattr(config, name)}) must be a multiple of the number of devices ({devices})")
     try:
-        run(config, out, resume)
+        run(config, out, resume, stop_after=args.stop_after)
     except checkpoint.ArtifactError as err:  # a checkpoint of another configuration
         print(f"error: --resume: {err}", file=sys.stderr)
         return 2

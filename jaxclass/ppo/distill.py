@@ -30,7 +30,8 @@ import optax
 
 from jaxclass.ppo import distribution as dist
 from jaxclass.ppo.config import PPOConfig
-from jaxclass.ppo.trainer import EPISODE_KEYS, bootstrap_gae, minibatch_epochs
+from jaxclass.ppo.sharding import local_key, pmean, psum
+from jaxclass.ppo.trainer import EPISODE_KEYS, bootstrap_gae, check_shards, minibatch_epochs
 
 
 @chex.dataclass
@@ -65,10 +66,13 @@ def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
 
 
 def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: Callable, apply: Callable,
-                   net_init: Callable, obs_dim: int, teacher_init: Callable, teacher_act: Callable) -> Distiller:
+                   net_init: Callable, obs_dim: int, teacher_init: Callable, teacher_act: Callable,
+                   axis_name: str | None = None, num_shards: int = 1) -> Distiller:
+    """`axis_name`, `num_shards`: data parallel, as in `make_trainer`."""
     if config.distill_steps <= 0:
         raise ValueError("make_distiller needs PPOConfig.distill_steps > 0")
-    n, t_len = config.num_envs, config.rollout_steps
+    check_shards(config, num_shards)
+    n, t_len = config.num_envs // num_shards, config.rollout_steps
     optimizer = optax.chain(optax.clip_by_global_norm(config.max_grad_norm),
                             optax.adam(config.distill_learning_rate, eps=1e-5))
     v_apply = jax.vmap(apply, in_axes=(None, 0, 0))
@@ -80,7 +84,8 @@ def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: C
         k_net, k_env, k_run = jax.random.split(key, 3)
         if params is None:
             params = net_init(k_net, obs_dim)
-        obs, env_state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(k_env, n), env_params)
+        obs, env_state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(local_key(k_env, axis_name), n),
+                                                            env_params)
         return DistillState(params=params, opt_state=optimizer.init(params), env_state=env_state, obs=obs,
                             teacher_carry=v_teacher_init(obs, env_state, env_params), key=k_run,
                             update=jnp.int32(0), env_steps=jnp.int32(0))
@@ -112,8 +117,15 @@ def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: C
                        trunc=trunc, final_value=final_value, teacher=use_teacher.astype(jnp.float32))
             return (env_state2, obs2, t_carry, key), (out, episode)
 
+        if axis_name is None:
+            key0 = ds.key
+        else:  # the carried key differs per device; the state's key stays replicated
+            next_key, k_roll = jax.random.split(ds.key)
+            key0 = local_key(k_roll, axis_name)
         (env_state, obs, t_carry, key), (traj, episode) = jax.lax.scan(
-            body, (ds.env_state, ds.obs, ds.teacher_carry, ds.key), None, length=t_len)
+            body, (ds.env_state, ds.obs, ds.teacher_carry, key0), None, length=t_len)
+        if axis_name is not None:
+            key = next_key
         last_value = v_apply(ds.params, obs.features, obs.mask)[2]
         _, target = bootstrap_gae(traj, last_value, config)
         flat = lambda x: x.reshape((n * t_len,) + x.shape[2:])
@@ -121,17 +133,19 @@ def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: C
                  "target": flat(target)}
         key, k_epochs = jax.random.split(key)
         loss = lambda p, b: distill_loss(p, apply, b, config.vf_coef, config.vf_clip)
-        (params, opt_state), aux = minibatch_epochs(k_epochs, ds.params, ds.opt_state, batch, loss, optimizer, config)
-        metrics = jax.tree_util.tree_map(jnp.mean, aux)
-        episode = jax.tree_util.tree_map(jnp.sum, episode)
+        (params, opt_state), aux = minibatch_epochs(local_key(k_epochs, axis_name), ds.params, ds.opt_state, batch,
+                                                    loss, optimizer, config, axis_name, num_shards)
+        metrics = jax.tree_util.tree_map(jnp.mean, pmean(aux, axis_name))
+        episode = psum(jax.tree_util.tree_map(jnp.sum, episode), axis_name)
         episodes = jnp.maximum(episode["episodes"], 1.0)
-        metrics.update(beta=beta, teacher_share=jnp.mean(traj["teacher"]), episodes=episode["episodes"],
-                       reward_mean=jnp.mean(traj["reward"]), value_mean=jnp.mean(traj["value"]))
+        metrics.update(beta=beta, episodes=episode["episodes"],
+                       **pmean(dict(teacher_share=jnp.mean(traj["teacher"]), reward_mean=jnp.mean(traj["reward"]),
+                                    value_mean=jnp.mean(traj["value"])), axis_name))
         for k in EPISODE_KEYS:
             if k in episode:
                 metrics[k] = jnp.where(episode["episodes"] > 0, episode[k] / episodes, jnp.nan)
         new = ds.replace(params=params, opt_state=opt_state, env_state=env_state, obs=obs, teacher_carry=t_carry,
-                         key=key, update=ds.update + 1, env_steps=ds.env_steps + n * t_len)
+                         key=key, update=ds.update + 1, env_steps=ds.env_steps + config.steps_per_update)
         metrics["env_steps"] = new.env_steps
         return new, metrics
 

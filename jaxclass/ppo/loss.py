@@ -7,6 +7,7 @@ import jax
 import jax.numpy as jnp
 
 from jaxclass.ppo import distribution as dist
+from jaxclass.ppo.sharding import pmean
 
 
 @chex.dataclass
@@ -24,16 +25,21 @@ class Batch:
 
 
 def ppo_loss(params, apply, batch: Batch, kl_coef, clip_eps: float, vf_coef: float, vf_clip: float,
-             ent_coef: float):
+             ent_coef: float, axis_name: str | None = None):
     """Total loss and its terms. `apply(params, features, mask) -> (mean, log_std, value)`.
 
-    Advantages are standardised over the minibatch. The value loss is RLlib's: the squared error
+    Advantages are standardised over the minibatch (over all devices' shares of it when data
+    parallel along `axis_name`). The value loss is RLlib's: the squared error
     clamped at `vf_clip` (a bound on each sample's loss, not on the value change).
     """
     mean, log_std, value = jax.vmap(apply, in_axes=(None, 0, 0))(params, batch.features, batch.mask)
     logp = dist.log_prob(batch.action, mean, log_std)
     ratio = jnp.exp(logp - batch.log_prob)
-    adv = (batch.advantage - jnp.mean(batch.advantage)) / (jnp.std(batch.advantage) + 1e-8)
+    if axis_name is None:
+        adv = (batch.advantage - jnp.mean(batch.advantage)) / (jnp.std(batch.advantage) + 1e-8)
+    else:  # equal shares: the global mean and variance are means of the per-device moments
+        m1, m2 = pmean((jnp.mean(batch.advantage), jnp.mean(jnp.square(batch.advantage))), axis_name)
+        adv = (batch.advantage - m1) / (jnp.sqrt(jnp.maximum(m2 - m1 * m1, 0.0)) + 1e-8)
     surrogate = jnp.minimum(ratio * adv, jnp.clip(ratio, 1.0 - clip_eps, 1.0 + clip_eps) * adv)
     pg_loss = -jnp.mean(surrogate)
     kl = jnp.mean(dist.kl(batch.old_mean, batch.old_log_std, mean, log_std))

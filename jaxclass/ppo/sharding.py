@@ -1,40 +1,93 @@
-"""Data parallelism: the environment batch split over all local devices with `jax.sharding`.
+"""Data parallelism: the environment batch split over every device of every process.
 
-The train state is placed with `NamedSharding`s over a 1-D `Mesh` named "data": environment
-states and observations are split along their environment axis, the learner (parameters,
-optimiser state, keys, counters) is replicated. `jax.jit` then partitions the whole update
-(GSPMD): each device steps its share of environments and runs the network on it; the loss is a
-mean over minibatches gathered across devices, so gradients are averaged over all of them. On
-one device this is a no-op. Multi-host: call `jax.distributed.initialize()` on every host before
-anything else; `jax.devices()` then lists all hosts' devices and the same code shards over them
-(docs/training.md).
+One 1-D `Mesh` named "data" over `jax.devices()` (all processes' devices once
+`jax.distributed.initialize` has run). A training stage runs under `jax.shard_map`: each device
+steps its own `num_envs / D` environments, computes GAE and its share of every minibatch
+(`minibatch_size / D` samples), and the gradients are averaged across devices once per minibatch
+(`lax.pmean`), so every device applies the same optimiser step and the learner (parameters,
+optimiser state, keys, counters) stays replicated. Random draws that must differ between devices
+(environment resets and steps, action samples, minibatch shuffles) fold the device index into the
+replicated key (`local_key`). With one device none of this is used: the stage is the plain
+jitted function.
+
+On the host, `place` turns a host (NumPy) train state into global arrays on the mesh (resume), and
+`to_host` gathers a global train state back (checkpoints: every process calls it, process 0
+writes).
 """
 
 from __future__ import annotations
+
+import dataclasses
 
 import jax
 import numpy as np
 from jax.sharding import Mesh, NamedSharding
 from jax.sharding import PartitionSpec as P
 
+DATA = "data"
+# fields of a train / distill state that hold one entry per environment (axis 0, or 1 under seeds)
+ENV_FIELDS = ("env_state", "obs", "teacher_carry")
+
 
 def data_mesh(devices=None) -> Mesh:
     devices = jax.devices() if devices is None else devices
-    return Mesh(np.asarray(devices), ("data",))
+    return Mesh(np.asarray(devices), (DATA,))
 
 
-def shard_train_state(ts, mesh: Mesh, env_axis: int = 1):
-    """Place `ts` (a TrainState, seeds on axis 0 so environments on `env_axis`) on `mesh`."""
-    n_dev = mesh.devices.size
+def local_key(key: jax.Array, axis_name: str | None) -> jax.Array:
+    """`key` made distinct per device along `axis_name` (unchanged when None)."""
+    return key if axis_name is None else jax.random.fold_in(key, jax.lax.axis_index(axis_name))
 
-    def env_spec(x):
-        if x.ndim > env_axis and x.shape[env_axis] % n_dev == 0:
-            return NamedSharding(mesh, P(*([None] * env_axis + ["data"])))
-        return NamedSharding(mesh, P())
 
-    replicated = NamedSharding(mesh, P())
-    env_part = {"env_state": ts.env_state, "obs": ts.obs}
-    placed = jax.tree_util.tree_map(lambda x: jax.device_put(x, env_spec(x)), env_part)
-    rest = {k: jax.tree_util.tree_map(lambda x: jax.device_put(x, replicated), getattr(ts, k))
-            for k in ("params", "opt_state", "key", "kl_coef", "update", "env_steps")}
-    return ts.replace(**placed, **rest)
+def pmean(tree, axis_name: str | None):
+    return tree if axis_name is None else jax.lax.pmean(tree, axis_name)
+
+
+def psum(tree, axis_name: str | None):
+    return tree if axis_name is None else jax.lax.psum(tree, axis_name)
+
+
+def state_specs(state_cls, env_axis: int = 1):
+    """PartitionSpec prefix tree of a train / distill state class (a chex dataclass): environment
+    fields split on `env_axis` (1: after the seeds axis), everything else replicated."""
+    env = P(*([None] * env_axis + [DATA]))
+    return state_cls(**{f.name: (env if f.name in ENV_FIELDS else P()) for f in dataclasses.fields(state_cls)})
+
+
+def shard_stage(fn, mesh: Mesh, in_specs, out_specs):
+    """`fn` (written for one device's share, collectives over DATA) run on every device of `mesh`."""
+    # the replication of outputs follows from the pmeans in the trainer, not from a type check (which
+    # rejects branches of lax.cond that are replicated on one side and per device on the other)
+    return jax.shard_map(fn, mesh=mesh, in_specs=in_specs, out_specs=out_specs, check_vma=False)
+
+
+def _spec_leaves(specs, tree):
+    """One PartitionSpec per leaf of `tree`, from the prefix tree `specs`."""
+    return jax.tree_util.tree_flatten(
+        jax.tree_util.tree_map(lambda s, sub: jax.tree_util.tree_map(lambda _: s, sub), specs, tree,
+                               is_leaf=lambda x: isinstance(x, P)))[0]
+
+
+def place(tree, mesh: Mesh, specs):
+    """Host arrays (every process holds the whole tree) as global arrays laid out by `specs`."""
+    leaves, treedef = jax.tree_util.tree_flatten(tree)
+    out = []
+    for x, spec in zip(leaves, _spec_leaves(specs, tree)):
+        x = np.asarray(x)
+        out.append(jax.make_array_from_callback(x.shape, NamedSharding(mesh, spec), lambda idx, x=x: x[idx]))
+    return jax.tree_util.tree_unflatten(treedef, out)
+
+
+def to_host(tree):
+    """NumPy copy of a tree of (possibly multi-process) global arrays. With several processes
+    every process must call it (sharded leaves are gathered collectively)."""
+    def one(x):
+        if not isinstance(x, jax.Array) or x.is_fully_addressable:
+            return np.asarray(x)
+        if x.is_fully_replicated:
+            return np.asarray(x.addressable_data(0))
+        from jax.experimental import multihost_utils
+
+        return np.asarray(multihost_utils.process_allgather(x, tiled=True))
+
+    return jax.tree_util.tree_map(one, tree)

@@ -24,6 +24,7 @@ from jaxclass.ppo.config import PPOConfig
 from jaxclass.ppo.gae import gae
 from jaxclass.ppo.kl_coef import update_kl_coef
 from jaxclass.ppo.loss import Batch, ppo_loss
+from jaxclass.ppo.sharding import local_key, pmean, psum
 
 EPISODE_KEYS = ("episode_return", "episode_length", "classified_fraction", "num_misclassified")
 
@@ -50,13 +51,18 @@ def bootstrap_gae(traj: dict, last_value, config: PPOConfig):
                config.gae_lambda)
 
 
-def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer, config: PPOConfig):
+def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer, config: PPOConfig,
+                     axis_name: str | None = None, num_shards: int = 1):
     """`config.num_epochs` passes over `batch` (leading axis num_envs * rollout_steps), each in
     `num_minibatches` shuffled minibatches of `minibatch_size`: gradient of `loss_fn(params,
     minibatch) -> (loss, aux)`, optimiser step. Returns ((params, opt_state), aux stacked
-    (epochs, minibatches)) with the gradient's global norm added to aux."""
-    nb, mb = config.num_minibatches, config.minibatch_size
-    num_samples = config.steps_per_update
+    (epochs, minibatches)) with the gradient's global norm added to aux.
+
+    Data-parallel (`axis_name`, `num_shards` devices): `batch` is this device's share, each
+    minibatch takes `minibatch_size / num_shards` of it, and the gradient is averaged over the
+    devices before the (identical) optimiser step."""
+    nb, mb = config.num_minibatches, config.minibatch_size // num_shards
+    num_samples = config.steps_per_update // num_shards
 
     def epoch(carry, k):
         idx = jax.random.permutation(k, num_samples)[: nb * mb].reshape(nb, mb)
@@ -65,6 +71,7 @@ def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer
             params, opt_state = carry
             b = jax.tree_util.tree_map(lambda x: x[i], batch)
             grads, aux = jax.grad(loss_fn, has_aux=True)(params, b)
+            grads = pmean(grads, axis_name)
             updates, opt_state = optimizer.update(grads, opt_state, params)
             aux["grad_norm"] = jnp.sqrt(sum(jnp.sum(jnp.square(g)) for g in jax.tree_util.tree_leaves(grads)))
             return (optax.apply_updates(params, updates), opt_state), aux
@@ -91,13 +98,25 @@ class Trainer:
     update_chunk: Callable
 
 
+def check_shards(config: PPOConfig, num_shards: int) -> None:
+    for name, v in (("num_envs", config.num_envs), ("minibatch_size", config.minibatch_size)):
+        if v % num_shards:
+            raise ValueError(f"PPOConfig.{name} ({v}) must be a multiple of the number of devices ({num_shards}) "
+                             f"to split it over them")
+
+
 def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable, net_init: Callable,
-                 obs_dim: int, step_batch: Callable | None = None, step: Callable | None = None) -> Trainer:
+                 obs_dim: int, step_batch: Callable | None = None, step: Callable | None = None,
+                 axis_name: str | None = None, num_shards: int = 1) -> Trainer:
+    """With `axis_name` (data parallel over `num_shards` devices, `jaxclass.ppo.sharding`) the
+    functions are one device's share, to run under `shard_map`: `num_envs / num_shards`
+    environments each, gradients and statistics averaged over the devices."""
     if step_batch is None:
         if step is None:
             raise ValueError("make_trainer needs step_batch or step")
         step_batch = jax.vmap(step, in_axes=(0, 0, 0, None))
-    n, t_len = config.num_envs, config.rollout_steps
+    check_shards(config, num_shards)
+    n, t_len = config.num_envs // num_shards, config.rollout_steps
     optimizer = make_optimizer(config)
     v_apply = jax.vmap(apply, in_axes=(None, 0, 0))
 
@@ -107,7 +126,8 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
             params = net_init(k_net, obs_dim)
         if opt_state is None:
             opt_state = optimizer.init(params)
-        obs, env_state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(k_env, n), env_params)
+        obs, env_state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(local_key(k_env, axis_name), n),
+                                                            env_params)
         return TrainState(params=params, opt_state=opt_state, env_state=env_state, obs=obs, key=k_run,
                           kl_coef=jnp.float32(config.kl_coef_init if kl_coef is None else kl_coef),
                           update=jnp.int32(update), env_steps=jnp.int32(env_steps))
@@ -131,10 +151,16 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                        final_value=final_value)
             return (env_state2, obs2, key), (out, episode)
 
-        (env_state, obs, key), (traj, episode) = jax.lax.scan(body, (ts.env_state, ts.obs, ts.key), None, length=t_len)
+        if axis_name is None:
+            key0 = ts.key
+        else:  # the carried key differs per device; the state's key stays replicated
+            next_key, k_roll = jax.random.split(ts.key)
+            key0 = local_key(k_roll, axis_name)
+        (env_state, obs, key), (traj, episode) = jax.lax.scan(body, (ts.env_state, ts.obs, key0), None, length=t_len)
         adv, target = bootstrap_gae(traj, v_apply(ts.params, obs.features, obs.mask)[2], config)
-        episode = jax.tree_util.tree_map(jnp.sum, episode)
-        return ts.replace(env_state=env_state, obs=obs, key=key), traj, adv, target, episode
+        episode = psum(jax.tree_util.tree_map(jnp.sum, episode), axis_name)
+        return ts.replace(env_state=env_state, obs=obs, key=key if axis_name is None else next_key), traj, adv, \
+            target, episode
 
     def update(ts: TrainState):
         ts, traj, adv, target, episode = rollout(ts)
@@ -144,12 +170,15 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                       advantage=flat(adv), target=flat(target))
         key, k_epochs = jax.random.split(ts.key)
         loss = lambda p, b: ppo_loss(p, apply, b, ts.kl_coef, config.clip_eps, config.vf_coef, config.vf_clip,
-                                     config.ent_coef)
-        (params, opt_state), aux = minibatch_epochs(k_epochs, ts.params, ts.opt_state, batch, loss, optimizer, config)
+                                     config.ent_coef, axis_name)
+        (params, opt_state), aux = minibatch_epochs(local_key(k_epochs, axis_name), ts.params, ts.opt_state, batch,
+                                                    loss, optimizer, config, axis_name, num_shards)
+        aux = pmean(aux, axis_name)
         kl_last_epoch = jnp.mean(aux["kl"][-1])  # RLlib: the KL of the last pass over the batch
         metrics = jax.tree_util.tree_map(jnp.mean, aux)
-        metrics.update(kl_coef=ts.kl_coef, kl_last_epoch=kl_last_epoch, reward_mean=jnp.mean(traj["reward"]),
-                       value_mean=jnp.mean(traj["value"]), action_std=jnp.mean(jnp.exp(traj["log_std"])))
+        metrics.update(kl_coef=ts.kl_coef, kl_last_epoch=kl_last_epoch,
+                       **pmean(dict(reward_mean=jnp.mean(traj["reward"]), value_mean=jnp.mean(traj["value"]),
+                                    action_std=jnp.mean(jnp.exp(traj["log_std"]))), axis_name))
         episodes = jnp.maximum(episode["episodes"], 1.0)
         metrics["episodes"] = episode["episodes"]
         for k in EPISODE_KEYS:
@@ -157,7 +186,7 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                 metrics[k] = jnp.where(episode["episodes"] > 0, episode[k] / episodes, jnp.nan)
         new = ts.replace(params=params, opt_state=opt_state, key=key,
                          kl_coef=update_kl_coef(ts.kl_coef, kl_last_epoch, config.kl_target),
-                         update=ts.update + 1, env_steps=ts.env_steps + n * t_len)
+                         update=ts.update + 1, env_steps=ts.env_steps + config.steps_per_update)
         metrics["env_steps"] = new.env_steps
         return new, metrics
 

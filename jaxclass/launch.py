@@ -1,0 +1,129 @@
+"""Several training processes: joining a `jax.distributed` job, and starting one on this machine.
+
+`initialize(coordinator, num_processes, process_id)` joins a multi-process JAX job (one process per
+host, per GPU, or per CPU core) with CPU collectives over Gloo; afterwards `jax.devices()` lists
+every process's devices and `jaxclass.train.run` splits the environments over all of them.
+`spawn_local(argv, n)` starts `n` copies of `python -m jaxclass.train argv` on this machine, each
+pinned to its own share of the CPU cores (on a small CPU, XLA's own threads use a second core
+poorly: two pinned processes ran faster than one process on both cores, docs/training.md), waits
+for them, and returns the first failing exit status. Process 0 prints and writes the run folder;
+the others stay quiet unless they fail.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+ENV_COORDINATOR, ENV_NUM_PROCESSES, ENV_PROCESS_ID = "JAX_COORDINATOR_ADDRESS", "JAX_NUM_PROCESSES", "JAX_PROCESS_ID"
+
+
+def settings_from(coordinator: str | None, num_processes: int | None, process_id: int | None):
+    """(coordinator, num_processes, process_id) from flags, else the usual JAX environment
+    variables; None when this is a single-process run. Raises ValueError naming what is wrong."""
+    coordinator = coordinator or os.environ.get(ENV_COORDINATOR) or None
+    if num_processes is None and os.environ.get(ENV_NUM_PROCESSES):
+        num_processes = int(os.environ[ENV_NUM_PROCESSES])
+    if process_id is None and os.environ.get(ENV_PROCESS_ID):
+        process_id = int(os.environ[ENV_PROCESS_ID])
+    if coordinator is None and num_processes in (None, 1):
+        return None
+    if coordinator is None or num_processes is None or process_id is None:
+        raise ValueError("a multi-process run needs --coordinator HOST:PORT, --num-processes N and --process-id I "
+                         f"(or {ENV_COORDINATOR}, {ENV_NUM_PROCESSES}, {ENV_PROCESS_ID})")
+    if ":" not in coordinator:
+        raise ValueError(f"--coordinator must be HOST:PORT, got {coordinator!r}")
+    if not 1 <= num_processes <= 4096:
+        raise ValueError(f"--num-processes must be in [1, 4096], got {num_processes}")
+    if not 0 <= process_id < num_processes:
+        raise ValueError(f"--process-id must be in [0, num_processes - 1 = {num_processes - 1}], got {process_id}")
+    return coordinator, num_processes, process_id
+
+
+def initialize(coordinator: str, num_processes: int, process_id: int) -> None:
+    """Join the job (call before any other JAX work in this process)."""
+    import jax
+
+    jax.config.update("jax_cpu_collectives_implementation", "gloo")
+    jax.distributed.initialize(coordinator_address=coordinator, num_processes=num_processes, process_id=process_id)
+
+
+def parse_cores(text: str) -> set[int]:
+    """"0,2-3" -> {0, 2, 3}; ValueError naming the flag otherwise."""
+    cores = set()
+    try:
+        for part in text.split(","):
+            lo, _, hi = part.partition("-")
+            cores.update(range(int(lo), int(hi or lo) + 1))
+    except ValueError:
+        raise ValueError(f"--cpu-cores must be a list like 0,2-3, got {text!r}") from None
+    available = os.sched_getaffinity(0)
+    if not cores or not cores <= available:
+        raise ValueError(f"--cpu-cores must be a non-empty subset of this process's cores {sorted(available)}, "
+                         f"got {sorted(cores)}")
+    return cores
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def core_shares(n: int, cores: list[int] | None = None) -> list[set[int]]:
+    """`n` disjoint, near-equal sets of this process's CPU cores (shared round-robin when n > cores)."""
+    cores = sorted(os.sched_getaffinity(0)) if cores is None else list(cores)
+    if n <= len(cores):
+        return [set(cores[i * len(cores) // n:(i + 1) * len(cores) // n]) for i in range(n)]
+    return [{cores[i % len(cores)]} for i in range(n)]
+
+
+def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train") -> int:
+    """Run `python -m module argv --coordinator ... --process-id i` for i < n on this machine."""
+    address = f"127.0.0.1:{free_port()}"
+    shares = core_shares(n)
+    procs, logs = [], []
+    try:
+        for i in range(n):
+            cmd = [sys.executable, "-m", module, *argv, "--coordinator", address, "--num-processes", str(n),
+                   "--process-id", str(i), "--cpu-cores", ",".join(map(str, sorted(shares[i])))]
+            log = None if i == 0 else tempfile.TemporaryFile()
+            logs.append(log)
+            # no preexec_fn: forking a process whose JAX runtime has started threads is unsafe; the
+            # child pins itself (--cpu-cores) before starting its own
+            procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT if log else None))
+        while True:
+            codes = [p.poll() for p in procs]
+            failed = [(i, c) for i, c in enumerate(codes) if c not in (None, 0)]
+            if failed:  # the others would wait for it in a collective forever
+                i, code = failed[0]
+                for p in procs:
+                    if p.poll() is None:
+                        p.terminate()
+                if logs[i] is not None:
+                    logs[i].seek(0)
+                    tail = logs[i].read().decode(errors="replace")[-3000:]
+                    print(f"process {i} failed (exit {code}):\n{tail}", file=sys.stderr)
+                return code
+            if all(c == 0 for c in codes):
+                return 0
+            time.sleep(0.2)
+    except KeyboardInterrupt:  # the children got the same SIGINT and checkpoint; give them time to stop
+        deadline = time.time() + 30
+        for p in procs:
+            try:
+                p.wait(max(0.1, deadline - time.time()))
+            except subprocess.TimeoutExpired:
+                p.kill()
+        return 130
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+        for log in logs:
+            if log is not None:
+                log.close()
