@@ -44,10 +44,13 @@ def headline(info: dict) -> str:
             f"[{', '.join(sorted(set(info['jax_devices'])))}], NumPy {info['numpy']}")
 
 
-def write_result(out_dir: Path, name: str, info: dict, payload: dict) -> Path:
-    """Write `<out_dir>/<name>-<backend>.json` atomically, with the benchmark name, date and machine."""
+def write_result(out_dir: Path, name: str, info: dict, payload: dict, text: str | None = None) -> Path:
+    """Write `<out_dir>/<name>-<backend>.json` atomically, with the benchmark name, date and machine
+    (and the printed table as `.txt` beside it when `text` is given)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / f"{name}-{info['jax_backend']}.json"
     write_text(path, json.dumps({"benchmark": name, "date": time.strftime("%Y-%m-%d"), "machine": info, **payload},
                                 indent=2))
+    if text is not None:
+        write_text(path.with_suffix(".txt"), text.rstrip("\n") + "\n")
     return path

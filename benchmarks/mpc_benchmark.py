@@ -3,17 +3,19 @@
     python benchmarks/mpc_benchmark.py [--repeats 50]
 
 (a) per-step solve time of `mpc_step` (jit, warm-started) for 1, 64 and 1024 drones: median and
-    p95 over `--repeats` calls after warm-up;
+    p95 over `--repeats` calls after warm-up, on one device and split over one XLA CPU device per
+    core (`jaxclass.mpc.batch_mpc_step`), side by side;
 (b) closed-loop tracking from 32 random starts (up to 3 m and 3 rad away) to a hover goal over
     5 s: final error, settling time (position within 0.1 m and yaw within 5 deg for good) for the
     MPC, the LQR of the model linearised about hover (same stage weights, inputs unbounded, so
     it may violate the box), and that LQR saturated to the box; maximum input-box violation.
-Writes `benchmarks/results/mpc_benchmark-<backend>.json`.
+Writes `benchmarks/results/mpc_benchmark-<backend>.json` and `.txt`.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -24,19 +26,25 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine  # noqa: E402
-from jaxclass.mpc import MPCParams, QuadrotorParams, closed_loop, hover_state, init_solver, mpc_step  # noqa: E402
+from jaxclass import launch  # noqa: E402
+from jaxclass.mpc import (MPCParams, QuadrotorParams, batch_mpc_step, closed_loop, hover_state,  # noqa: E402
+                          init_solver, mpc_step)
 from jaxclass.mpc.lqr import closed_loop_lqr, gain  # noqa: E402
 
 Q, M = QuadrotorParams(), MPCParams()
 
 
-def solve_times(n: int, repeats: int) -> dict:
+def solve_times(n: int, repeats: int, split: bool = False) -> dict:
     rng = np.random.default_rng(0)
     x = jnp.asarray(np.stack([np.asarray(hover_state(np.r_[rng.uniform(-3, 3, 2), 4.0], rng.uniform(-3, 3)))
                               for _ in range(n)]), jnp.float32)
     goal = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (n, 1))
     s = jax.vmap(lambda _: init_solver(M))(jnp.arange(n))
-    f = jax.jit(jax.vmap(mpc_step, in_axes=(0, 0, 0, None, None)), static_argnums=(3, 4))
+    if split:  # jaxclass.mpc.batch_mpc_step: the drones split over every local device
+        step = batch_mpc_step(Q, M)
+        f = lambda s, x, goal, q, m: step(s, x, goal)
+    else:  # one device
+        f = jax.jit(jax.vmap(mpc_step, in_axes=(0, 0, 0, None, None)), static_argnums=(3, 4))
     for _ in range(3):
         u, s = f(s, x, goal, Q, M)
     jax.block_until_ready(u)
@@ -81,22 +89,36 @@ def main(argv=None) -> int:
     ap.add_argument("--repeats", type=int, default=50)
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
     args = ap.parse_args(argv)
+    launch.request_cpu_devices(len(os.sched_getaffinity(0)))  # one XLA device per core (before JAX starts)
     info = machine.describe()
     print(f"machine: {machine.headline(info)}")
-    print(f"MPC: horizon {M.horizon} x {Q.tau_l} s, {M.iterations} Adam iterations per solve")
-    print(f"{'drones':>7} {'median ms':>10} {'p95 ms':>8}")
-    times = {}
+    print(f"MPC: horizon {M.horizon} x {Q.tau_l} s, {M.iterations} Adam iterations per solve; "
+          f"{jax.local_device_count()} local devices")
+    head = f"{'drones':>7} {'1 device ms':>12} {'p95':>7}   {str(jax.local_device_count()) + ' devices ms':>12} {'p95':>7}"
+    print(head)
+    lines = [head]
+    times, split_times = {}, {}
     for n in (1, 64, 1024):
         times[n] = solve_times(n, args.repeats)
-        print(f"{n:>7} {times[n]['median_ms']:>10.2f} {times[n]['p95_ms']:>8.2f}", flush=True)
+        split_times[n] = solve_times(n, args.repeats, split=True)
+        lines.append(f"{n:>7} {times[n]['median_ms']:>12.2f} {times[n]['p95_ms']:>7.2f}   "
+                     f"{split_times[n]['median_ms']:>12.2f} {split_times[n]['p95_ms']:>7.2f}")
+        print(lines[-1], flush=True)
     track = tracking()
-    print(f"{'controller':<14} {'final m':>8} {'final deg':>9} {'settled':>8} {'settle s':>9} {'box viol.':>10}")
+    lines.append(f"{'controller':<14} {'final m':>8} {'final deg':>9} {'settled':>8} {'settle s':>9} {'box viol.':>10}")
+    print(lines[-1])
     for name, r in track.items():
         st = "n/a" if r["settling_time_s_median"] is None else f"{r['settling_time_s_median']:.2f}"
-        print(f"{name:<14} {r['final_pos_err_m']:>8.3f} {r['final_yaw_err_deg']:>9.2f} {r['settled']:>8} {st:>9}"
-              f" {r['max_box_violation']:>10.3f}")
+        lines.append(f"{name:<14} {r['final_pos_err_m']:>8.3f} {r['final_yaw_err_deg']:>9.2f} {r['settled']:>8} {st:>9}"
+                     f" {r['max_box_violation']:>10.3f}")
+        print(lines[-1])
     path = machine.write_result(args.out, "mpc_benchmark", info,
-                                {"solve_times": {str(k): v for k, v in times.items()}, "tracking": track})
+                                {"solve_times": {str(k): v for k, v in times.items()},
+                                 "solve_times_all_devices": {str(k): v for k, v in split_times.items()},
+                                 "local_devices": jax.local_device_count(), "tracking": track},
+                                text="\n".join([f"machine: {machine.headline(info)}",
+                                                 f"MPC: horizon {M.horizon} x {Q.tau_l} s, {M.iterations} Adam "
+                                                 f"iterations per solve"] + lines))
     print(f"wrote {path}")
     return 0
 

@@ -7,7 +7,9 @@
 (b) samples/s of the batched forward pass and of forward+backward (gradient of a scalar of all
     outputs) for 12 targets at batch 256 and 4096, with the GFLOP/s achieved (FLOPs from XLA's
     cost analysis of the compiled program) beside a 2048 x 2048 float32 matrix product measured in
-    the same run. Writes `benchmarks/results/nets_throughput-<backend>.json`.
+    the same run. `attention-autodiff` is the attention policy with its hand-written backward
+    passes (layer norm, attention) replaced by autodiff of the same formulas: the formulation
+    before them, timed beside it. Writes `benchmarks/results/nets_throughput-<backend>.json`.
 """
 
 from __future__ import annotations
@@ -92,6 +94,29 @@ def matmul_gflops(seconds: float, n: int = 2048) -> float:
     return _rate(mm, a, seconds=seconds) * 2 * n**3 / 1e9
 
 
+def make(name: str):
+    """(init, apply) of a network, or of the attention policy differentiated by autodiff."""
+    if name != "attention-autodiff":
+        return nets.make(name)
+    init, apply = nets.make("attention")
+    return init, _patched(apply)
+
+
+def _patched(apply):
+    """Keep the autodiff formulas in place while `apply` is traced (jit traces lazily)."""
+    from unittest import mock
+
+    from jaxclass.nets import attention, attention_policy, blocks, layer_norm, set_encoder
+
+    def run(*args):
+        with mock.patch.object(set_encoder, "multi_head_attention", attention.multi_head_attention_autodiff), \
+                mock.patch.object(attention_policy, "multi_head_attention", attention.multi_head_attention_autodiff), \
+                mock.patch.object(blocks, "layer_norm", layer_norm.layer_norm_autodiff):
+            return apply(*args)
+
+    return run
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--nets", default=",".join(sorted(nets.NETWORKS)))
@@ -109,8 +134,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'network':<14} {'act ms (30 tg)':>14} {'batch':>6} {'fwd samples/s':>14} {'fwd GFLOP/s':>11}"
           f" {'f+b samples/s':>14} {'f+b GFLOP/s':>11}")
     rows = []
+    if "attention" in names:
+        names.insert(names.index("attention") + 1, "attention-autodiff")
     for name in names:
-        init, apply = nets.make(name)
+        init, apply = make(name)
         params = init(jax.random.PRNGKey(0), D_IN)
         lat = latency_ms(apply, params, 30)
         for batch in (256, 4096):

@@ -1,59 +1,78 @@
-"""End-to-end PPO training speed, and its split into environment, inference and update time.
+"""PPO training speed of `python -m jaxclass.train` itself, one process per core against one core.
 
-    python benchmarks/train_throughput.py [--targets 12] [--num-envs 250] [--rollout-steps 64]
-                                          [--network attention] [--repeats 3]
+    python benchmarks/train_throughput.py [--preset paper] [--targets 12] [--updates 8]
+                                          [--updates-per-chunk 2] [--split]
 
-Default batch: the paper's 16000 steps per update (250 envs x 64 steps), minibatch 256,
-4 epochs (`PPOConfig()`), exactly `--targets` targets per episode. Times (best of `--repeats`,
-compilation excluded):
-  env       = `lax.scan` of `step_batch` with random actions, same batch;
-  rollout   = the trainer's rollout (network inference + sampling + env + GAE);
-  inference = rollout - env;   update = full update - rollout.
-Writes `benchmarks/results/train_throughput-<backend>.json`.
+Runs the CLI users run (`python -m jaxclass.train --preset paper --phases STEPS:T:T`, exactly
+`--targets` targets, the paper's 16000 steps per update), side by side in one benchmark run:
+  cli-1core     one process pinned to one core (`--cpu-cores`), the reference of every ratio;
+  cli-1device   one process, one XLA device on all cores (`--cpu-devices 1`: XLA's own threads);
+  cli-default   the CLI's default: one process, one XLA CPU device per core (`--cpu-devices auto`);
+  cli-Nproc     `--local-processes N`, N = the number of cores (jax.distributed over Gloo);
+and times the compiled chunk that the default CLI runs (`jaxclass.train.build`, imported, not
+rebuilt, on the same devices) in this process, to check that the CLI's progress line reports
+what its program does (they should agree within 10%). A CLI figure is the rate its last progress line prints (steps since the end
+of the first chunk, so compilation is excluded; checkpoints and metrics included). `--split`
+adds the share of environment, inference and update time in one update (`jaxclass.ppo.make_trainer`
+parts, same config). Writes `benchmarks/results/train_throughput-<backend>.json` and `.txt`.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import re
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
-import jax
-
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine  # noqa: E402
-from jaxclass import nets  # noqa: E402
-from jaxclass.ppo import PPOConfig, make_trainer  # noqa: E402
-from jaxclass.sim import EnvParams, reset, step_batch  # noqa: E402
+
+RATE = re.compile(r"update\s+\d+\s+steps\s+[\d,]+\s+([\d,]+) steps/s")
 
 
-def best_time(fn, arg, repeats: int) -> float:
-    jax.block_until_ready(fn(arg))
+def cli_rate(args: list[str], out: Path, env=None) -> tuple[float, str]:
+    """Steps/s of the last progress line of `python -m jaxclass.train args --out out`."""
+    p = subprocess.run([sys.executable, "-m", "jaxclass.train", *args, "--out", str(out)], capture_output=True,
+                       text=True, env=env)
+    if p.returncode != 0:
+        raise RuntimeError(f"jaxclass.train {' '.join(args)} failed:\n{p.stdout[-2000:]}{p.stderr[-2000:]}")
+    rates = RATE.findall(p.stdout)
+    if len(rates) < 2:
+        raise RuntimeError(f"need at least 2 progress lines (the first includes compilation), got:\n{p.stdout[-2000:]}")
+    return float(rates[-1].replace(",", "")), p.stdout
+
+
+def chunk_rate(config, repeats: int) -> float:
+    """Steps/s of `jaxclass.train.build`'s chunk, the program the CLI runs (best of `repeats`)."""
+    import jax
+
+    from jaxclass import train
+
+    phase = config.phases[0]
+    fresh, _, chunk = train.build(config, phase)
+    ts = fresh(train.seed_keys(config, 0))
+    ts, _ = jax.block_until_ready(chunk(ts))  # compile
     best = float("inf")
     for _ in range(repeats):
         t0 = time.perf_counter()
-        jax.block_until_ready(fn(arg))
+        ts, _ = jax.block_until_ready(chunk(ts))
         best = min(best, time.perf_counter() - t0)
-    return best
+    return config.updates_per_chunk * config.steps_per_update * config.num_seeds / best
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--targets", type=int, default=12)
-    ap.add_argument("--num-envs", type=int, default=250)
-    ap.add_argument("--rollout-steps", type=int, default=64)
-    ap.add_argument("--network", default="attention", choices=sorted(nets.NETWORKS))
-    ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
-    args = ap.parse_args(argv)
-    try:
-        config = PPOConfig(network=args.network, num_envs=args.num_envs, rollout_steps=args.rollout_steps)
-        env_params = EnvParams(min_targets=args.targets, max_targets=args.targets, randomize_beliefs=True)
-    except ValueError as err:
-        ap.error(str(err))
-    info = machine.describe()
-    print(f"machine: {machine.headline(info)}")
+def split(config, targets: int, repeats: int = 2) -> dict:
+    """Seconds of env / inference / update in one update of the same config (diagnosis only)."""
+    import jax
+
+    from jaxclass import nets, train
+    from jaxclass.ppo import make_trainer
+    from jaxclass.sim import reset, step_batch
+
+    env_params = train.env_params_for(config, config.phases[0])
     init, apply = nets.make(config.network)
     tr = make_trainer(config, env_params, reset, apply, init, env_params.obs_dim, step_batch=step_batch)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))
@@ -61,30 +80,100 @@ def main(argv: list[str] | None = None) -> int:
 
     @jax.jit
     def env_only(ts):
-        def body(carry, k):
-            s, = carry
+        def body(s, k):
             ka, ks = jax.random.split(k)
             a = jax.random.uniform(ka, (n, 3), minval=-1, maxval=1)
             _, s, r, *_ = step_batch(jax.random.split(ks, n), s, a, env_params)
-            return (s,), r
-        return jax.lax.scan(body, (ts.env_state,), jax.random.split(ts.key, t_len))
+            return s, r
+        return jax.lax.scan(body, ts.env_state, jax.random.split(ts.key, t_len))
 
-    steps = n * t_len
-    t_env = best_time(env_only, ts, args.repeats)
-    t_roll = best_time(jax.jit(lambda s: tr.rollout(s)[1:]), ts, args.repeats)
-    t_full = best_time(jax.jit(tr.update), ts, args.repeats)
-    parts = {"env_s": t_env, "inference_s": max(t_roll - t_env, 0.0), "update_s": max(t_full - t_roll, 0.0)}
-    sps = steps / t_full
-    print(f"PPO, {config.network} policy, {args.targets} targets, {n} envs x {t_len} steps = {steps:,} steps/update, "
-          f"minibatch {config.minibatch_size}, {config.num_epochs} epochs")
-    print(f"{'part':<12} {'s/update':>9} {'share':>6}")
-    for k, v in parts.items():
-        print(f"{k[:-2]:<12} {v:>9.3f} {100 * v / t_full:>5.0f}%")
-    print(f"{'total':<12} {t_full:>9.3f}   100%   -> {sps:,.0f} environment steps/s "
-          f"({1.28e8 / sps / 3600:.1f} h for the paper's 1.28e8 steps)")
+    def best(fn):
+        jax.block_until_ready(fn(ts))
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            jax.block_until_ready(fn(ts))
+            times.append(time.perf_counter() - t0)
+        return min(times)
+
+    t_env, t_roll, t_full = best(env_only), best(jax.jit(lambda s: tr.rollout(s)[1:])), best(jax.jit(tr.update))
+    return {"env_s": t_env, "inference_s": max(t_roll - t_env, 0.0), "update_s": max(t_full - t_roll, 0.0),
+            "total_s": t_full}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--preset", default="paper")
+    ap.add_argument("--targets", type=int, default=12)
+    ap.add_argument("--updates", type=int, default=8, help="updates per CLI run (the first chunk is not timed)")
+    ap.add_argument("--updates-per-chunk", type=int, default=2)
+    ap.add_argument("--processes", type=int, default=len(os.sched_getaffinity(0)))
+    ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--split", action="store_true")
+    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
+    args = ap.parse_args(argv)
+    from jaxclass.ppo import PRESETS, Phase
+
+    if args.preset not in PRESETS:
+        ap.error(f"--preset must be one of {sorted(PRESETS)}, got {args.preset!r}")
+    if args.updates < 2 * args.updates_per_chunk:
+        ap.error(f"--updates ({args.updates}) must be at least 2 chunks of --updates-per-chunk ({args.updates_per_chunk})")
+    try:
+        config = PRESETS[args.preset].replace(teacher="", distill_steps=0, updates_per_chunk=args.updates_per_chunk,
+                                              phases=(Phase(args.updates * PRESETS[args.preset].steps_per_update,
+                                                            args.targets, args.targets),))
+    except ValueError as err:
+        ap.error(str(err))
+    from jaxclass import launch
+
+    devices = launch.auto_cpu_devices(config.num_envs, config.minibatch_size)
+    cli_env = dict(os.environ)  # the CLIs choose their own devices
+    launch.request_cpu_devices(devices)  # what the CLI's default asks for, before JAX starts here
+    info = machine.describe()
+    print(f"machine: {machine.headline(info)}")
+    print(f"config: --preset {args.preset}, {args.targets} targets, {config.num_envs} envs x {config.rollout_steps} "
+          f"steps = {config.steps_per_update:,} steps/update, minibatch {config.minibatch_size}, "
+          f"{config.num_epochs} epochs, {args.updates} updates per run", flush=True)
+    common = ["--preset", args.preset, "--teacher", "", "--distill-steps", "0",
+              "--phases", f"{config.phases[0].steps}:{args.targets}:{args.targets}",
+              "--updates-per-chunk", str(args.updates_per_chunk)]
+    cores = sorted(os.sched_getaffinity(0))
+    runs = [("cli-1core", f"python -m jaxclass.train ... --cpu-cores {cores[0]}", ["--cpu-cores", str(cores[0])]),
+            ("cli-1device", f"python -m jaxclass.train ... --cpu-devices 1 ({len(cores)} cores)",
+             ["--cpu-devices", "1"]),
+            ("cli-default", f"python -m jaxclass.train ... (default: {devices} CPU devices)", []),
+            (f"cli-{args.processes}proc", f"python -m jaxclass.train ... --local-processes {args.processes}",
+             ["--local-processes", str(args.processes)])]
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, what, extra in runs:
+            rate, _ = cli_rate(common + extra, Path(tmp) / name, env=cli_env)
+            rows.append({"name": name, "what": what, "env_steps_per_s": rate})
+            print(f"  {name:<12} {rate:>9,.0f} steps/s   {what}", flush=True)
+    rate = chunk_rate(config, args.repeats)
+    rows.append({"name": "chunk", "what": f"jaxclass.train.build chunk timed in this process ({devices} CPU devices)",
+                 "env_steps_per_s": rate})
+    ref = rows[0]["env_steps_per_s"]
+    lines = [f"machine: {machine.headline(info)}",
+             f"python -m jaxclass.train --preset {args.preset}, exactly {args.targets} targets, "
+             f"{config.steps_per_update:,} steps/update, minibatch {config.minibatch_size}, {config.num_epochs} epochs",
+             f"{'run':<12} {'env steps/s':>12} {'vs 1 core':>9}  what"]
+    for r in rows:
+        r["vs_one_core"] = r["env_steps_per_s"] / ref
+        lines.append(f"{r['name']:<12} {r['env_steps_per_s']:>12,.0f} {r['vs_one_core']:>8.2f}x  {r['what']}")
+    agree = rows[2]["env_steps_per_s"] / rate
+    lines.append(f"CLI progress line / its compiled chunk timed alone (default devices): {agree:.2f} (bar: within 10%)")
+    extra = {}
+    if args.split:
+        parts = split(config, args.targets)
+        extra["split"] = parts
+        lines.append("one update, one process: " + ", ".join(
+            f"{k[:-2]} {v:.3f} s ({100 * v / parts['total_s']:.0f}%)" for k, v in parts.items() if k != "total_s"))
+    text = "\n".join(lines)
+    print(text)
     path = machine.write_result(args.out, "train_throughput", info, {
-        "config": config.to_dict(), "targets": args.targets, "steps_per_update": steps, "update_s": t_full,
-        "env_steps_per_s": sps, "split": parts})
+        "config": config.to_dict(), "targets": args.targets, "updates_per_run": args.updates, "rows": rows,
+        "cli_over_chunk": agree, **extra}, text=text)
     print(f"wrote {path}")
     return 0
 

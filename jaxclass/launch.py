@@ -3,10 +3,11 @@
 `initialize(coordinator, num_processes, process_id)` joins a multi-process JAX job (one process per
 host, per GPU, or per CPU core) with CPU collectives over Gloo; afterwards `jax.devices()` lists
 every process's devices and `jaxclass.train.run` splits the environments over all of them.
-`spawn_local(argv, n)` starts `n` copies of `python -m jaxclass.train argv` on this machine, each
-pinned to its own share of the CPU cores (on a small CPU, XLA's own threads use a second core
-poorly: two pinned processes ran faster than one process on both cores, docs/training.md), waits
-for them, and returns the first failing exit status. Process 0 prints and writes the run folder;
+On one machine the fastest layout measured is one process with one XLA CPU device per core
+(`request_cpu_devices`, the CLI's default `--cpu-devices auto`): the per-minibatch gradient mean
+is then an in-process all-reduce. `spawn_local(argv, n)` starts `n` copies of `python -m jaxclass.train argv` on this machine, each
+pinned to its own share of the CPU cores, joined over Gloo (the same path as several hosts, so
+it can be tried on one machine; docs/training.md gives the measured cost), waits for them, and returns the first failing exit status. Process 0 prints and writes the run folder;
 the others stay quiet unless they fail.
 """
 
@@ -66,6 +67,27 @@ def parse_cores(text: str) -> set[int]:
         raise ValueError(f"--cpu-cores must be a non-empty subset of this process's cores {sorted(available)}, "
                          f"got {sorted(cores)}")
     return cores
+
+
+DEVICE_COUNT_FLAG = "--xla_force_host_platform_device_count"
+
+
+def auto_cpu_devices(num_envs: int, minibatch_size: int, cores: int | None = None) -> int:
+    """The most CPU devices, at most one per core, that split `num_envs` and `minibatch_size` evenly."""
+    cores = len(os.sched_getaffinity(0)) if cores is None else cores
+    return max(d for d in range(1, max(1, cores) + 1) if num_envs % d == 0 and minibatch_size % d == 0)
+
+
+def request_cpu_devices(n: int) -> bool:
+    """Ask XLA for `n` CPU devices in this process (effective only before JAX starts its backend;
+    a device count already in $XLA_FLAGS wins). True if the request was made."""
+    from jax._src import xla_bridge  # no public way to ask whether the backend has started
+
+    flags = os.environ.get("XLA_FLAGS", "")
+    if DEVICE_COUNT_FLAG in flags or xla_bridge.backends_are_initialized():
+        return False
+    os.environ["XLA_FLAGS"] = f"{flags} {DEVICE_COUNT_FLAG}={n}".strip()
+    return True
 
 
 def free_port() -> int:

@@ -178,6 +178,9 @@ def make_parser() -> argparse.ArgumentParser:
     par = ap.add_argument_group("processes (docs/training.md, \"Several processes and hosts\")")
     par.add_argument("--local-processes", type=int, default=1,
                      help="start this many processes on this machine, each on its own share of the CPU cores")
+    par.add_argument("--cpu-devices", default="auto", metavar="N|auto",
+                     help="XLA CPU devices in this process, the environments split over them; auto: one per core "
+                          "that divides num_envs and minibatch_size")
     par.add_argument("--cpu-cores", metavar="LIST", help="pin this process to these CPU cores, e.g. 0 or 0,2-3")
     par.add_argument("--coordinator", help=f"HOST:PORT of process 0 of a multi-process job (or ${launch.ENV_COORDINATOR})")
     par.add_argument("--num-processes", type=int, help=f"processes in the job (or ${launch.ENV_NUM_PROCESSES})")
@@ -198,7 +201,7 @@ def make_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def config_from_args(args, ap) -> PPOConfig:
+def config_from_args(args, ap, check_teacher: bool = True) -> PPOConfig:
     config = PRESETS[args.preset]
     try:
         if args.config is not None:
@@ -210,7 +213,7 @@ def config_from_args(args, ap) -> PPOConfig:
         overrides = {f.name: getattr(args, f.name) for f in dataclasses.fields(PPOConfig)
                      if getattr(args, f.name) is not None}
         config = config.replace(**overrides)
-        if config.teacher:
+        if config.teacher and check_teacher:
             teacher_policy(config.teacher)  # a clear error now rather than after the first compile
         return config
     except (ValueError, TypeError) as err:
@@ -442,8 +445,6 @@ def main(argv: list[str] | None = None) -> int:
             os.sched_setaffinity(0, launch.parse_cores(args.cpu_cores))  # before JAX starts its threads
         except ValueError as err:
             ap.error(str(err))
-    if job is not None:
-        launch.initialize(*job)  # before any other JAX work
     if args.resume is not None:
         if not (args.resume / "config.json").exists():
             ap.error(f"--resume {args.resume}: no config.json there (not a run folder)")
@@ -457,7 +458,7 @@ def main(argv: list[str] | None = None) -> int:
         except checkpoint.ArtifactError as err:
             ap.error(f"--resume: {err}")
     else:
-        config = config_from_args(args, ap)
+        config = config_from_args(args, ap, check_teacher=False)  # loading a teacher would start JAX
         out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
         resume = False
     if args.local_processes > 1:
@@ -467,6 +468,20 @@ def main(argv: list[str] | None = None) -> int:
                          f"({args.local_processes})")
         return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),
                                   args.local_processes)
+    if args.cpu_devices == "auto":
+        launch.request_cpu_devices(launch.auto_cpu_devices(config.num_envs, config.minibatch_size))
+    else:
+        try:
+            n = int(args.cpu_devices)
+            if not 1 <= n <= 1024:
+                raise ValueError
+        except ValueError:
+            ap.error(f"--cpu-devices must be auto or an int in [1, 1024], got {args.cpu_devices!r}")
+        launch.request_cpu_devices(n)
+    if job is not None:
+        launch.initialize(*job)  # before any other JAX work
+    if config.teacher and not resume:
+        config_from_args(args, ap)  # the teacher's check, now that JAX may start
     devices = jax.device_count()
     for name in ("num_envs", "minibatch_size"):
         if getattr(config, name) % devices:

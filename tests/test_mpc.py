@@ -129,3 +129,32 @@ def test_bad_params():
         MPCParams(horizon=0)
     with pytest.raises(ValueError, match="QuadrotorParams.max_vz"):
         QuadrotorParams(max_vz=-1.0)
+
+
+def test_batch_split_over_two_devices_equals_one_device():
+    """batch_mpc_step over 2 (forced host) devices gives each drone the one-device solution."""
+    import os
+    import subprocess
+    import sys
+    import textwrap
+
+    script = textwrap.dedent("""
+        import jax, jax.numpy as jnp, numpy as np
+        assert jax.local_device_count() == 2
+        from jaxclass.mpc import MPCParams, QuadrotorParams, batch_mpc_step, init_solver, mpc_step
+        q, m = QuadrotorParams(), MPCParams(horizon=5, iterations=3)
+        x = 0.3 * jax.random.normal(jax.random.PRNGKey(0), (6, 9))
+        g = jax.random.normal(jax.random.PRNGKey(1), (6, 4))
+        s = jax.vmap(lambda _: init_solver(m))(jnp.arange(6))
+        u2, s2 = batch_mpc_step(q, m)(s, x, g)
+        assert len(u2.sharding.device_set) == 2
+        u1, s1 = jax.jit(jax.vmap(lambda s, x, g: mpc_step(s, x, g, q, m)))(s, x, g)
+        np.testing.assert_allclose(np.asarray(u2), np.asarray(u1), rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(np.asarray(s2.z), np.asarray(s1.z), rtol=1e-5, atol=1e-6)
+        u3, _ = batch_mpc_step(q, m)(jax.tree_util.tree_map(lambda a: a[:5], s), x[:5], g[:5])  # odd batch: one device
+        np.testing.assert_allclose(np.asarray(u3), np.asarray(u1[:5]), rtol=1e-5, atol=1e-6)
+        print("SPLIT-OK")
+    """)
+    env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=2", JAX_PLATFORMS="cpu")
+    p = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0 and "SPLIT-OK" in p.stdout, p.stdout[-2000:] + p.stderr[-2000:]

@@ -190,3 +190,40 @@ def test_mlp_reads_the_flat_observation():
         apply(params, *_obs(0, m=9))
     grads = jax.grad(lambda p: jnp.sum(apply(p, f, m)[0]) + apply(p, f, m)[2])(params)
     assert all(bool(jnp.all(jnp.isfinite(g))) for g in jax.tree_util.tree_leaves(grads))
+
+
+def _plain_layer_norm(params, x, eps=1e-5):
+    mean = jnp.mean(x, axis=-1, keepdims=True)
+    var = jnp.mean(jnp.square(x - mean), axis=-1, keepdims=True)
+    return (x - mean) * jax.lax.rsqrt(var + eps) * params["scale"] + params["bias"]
+
+
+def _plain_attention(q, k, v, key_mask):
+    from jaxclass.nets.attention import attention_weights
+
+    return jnp.einsum("hqk,khd->qhd", attention_weights(q, k, key_mask), v)
+
+
+def test_hand_written_gradients_equal_autodiff():
+    """The custom VJPs of layer norm and attention against autodiff of the plain formulas,
+    including fully masked rows (zero, finite gradients)."""
+    from jaxclass.nets.attention import multi_head_attention
+    from jaxclass.nets.layer_norm import layer_norm
+
+    ks = jax.random.split(jax.random.PRNGKey(7), 6)
+    x = 3.0 * jax.random.normal(ks[0], (5, 7, 16)) + 1.0
+    p = {"scale": jax.random.normal(ks[1], (16,)), "bias": jax.random.normal(ks[2], (16,))}
+    w = jax.random.normal(ks[3], (5, 7, 16))
+    f = lambda fn: jax.grad(lambda p, x: jnp.sum(w * fn(p, x)), argnums=(0, 1))(p, x)
+    for a, b in zip(jax.tree_util.tree_leaves(f(layer_norm)), jax.tree_util.tree_leaves(f(_plain_layer_norm))):
+        np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-4, atol=1e-5)
+
+    q, k, v = (jax.random.normal(kk, (6, 4, 8)) for kk in jax.random.split(ks[4], 3))
+    wo = jax.random.normal(ks[5], (6, 4, 8))
+    for mask in (jnp.array([1, 1, 0, 1, 0, 1], bool), jnp.zeros(6, bool), jnp.ones(6, bool)):
+        g = lambda fn: jax.grad(lambda q, k, v: jnp.sum(wo * fn(q, k, v, mask)), argnums=(0, 1, 2))(q, k, v)
+        got, want = g(multi_head_attention), g(_plain_attention)
+        for a, b in zip(got, want):
+            assert np.all(np.isfinite(np.asarray(a)))
+            np.testing.assert_allclose(np.asarray(a), np.asarray(b), rtol=1e-4, atol=1e-5)
+        np.testing.assert_allclose(np.asarray(got[1])[~np.asarray(mask)], 0.0)  # masked keys: no gradient

@@ -1,5 +1,6 @@
 """Jitted gradient-based MPC flying the Zhu & Alonso-Mora quadrotor model (paper §IV-C, eq. 6)."""
 
+from jaxclass.mpc.batch import batch_mpc_step
 from jaxclass.mpc.dynamics import continuous, hover_state, step
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass.mpc.solver import (
@@ -11,5 +12,5 @@ from jaxclass.mpc.solver import (
            solve,
 )
 
-__all__ = ["MPCParams", "QuadrotorParams", "SolverState", "closed_loop", "closed_loop_cost", "continuous",
+__all__ = ["MPCParams", "batch_mpc_step", "QuadrotorParams", "SolverState", "closed_loop", "closed_loop_cost", "continuous",
            "hover_state", "init_solver", "mpc_step", "solve", "step"]

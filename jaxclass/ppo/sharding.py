@@ -21,6 +21,7 @@ import dataclasses
 
 import jax
 import numpy as np
+from jax.flatten_util import ravel_pytree
 from jax.sharding import Mesh, NamedSharding
 from jax.sharding import PartitionSpec as P
 
@@ -41,6 +42,15 @@ def local_key(key: jax.Array, axis_name: str | None) -> jax.Array:
 
 def pmean(tree, axis_name: str | None):
     return tree if axis_name is None else jax.lax.pmean(tree, axis_name)
+
+
+def pmean_flat(tree, axis_name: str | None):
+    """`pmean` of a whole pytree as one flat vector: one all-reduce instead of one per leaf (over
+    Gloo each costs about half a millisecond however small the leaf)."""
+    if axis_name is None:
+        return tree
+    flat, unravel = ravel_pytree(tree)
+    return unravel(jax.lax.pmean(flat, axis_name))
 
 
 def psum(tree, axis_name: str | None):

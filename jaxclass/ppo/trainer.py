@@ -24,7 +24,7 @@ from jaxclass.ppo.config import PPOConfig
 from jaxclass.ppo.gae import gae
 from jaxclass.ppo.kl_coef import update_kl_coef
 from jaxclass.ppo.loss import Batch, ppo_loss
-from jaxclass.ppo.sharding import local_key, pmean, psum
+from jaxclass.ppo.sharding import local_key, pmean, pmean_flat, psum
 
 EPISODE_KEYS = ("episode_return", "episode_length", "classified_fraction", "num_misclassified")
 
@@ -71,7 +71,7 @@ def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer
             params, opt_state = carry
             b = jax.tree_util.tree_map(lambda x: x[i], batch)
             grads, aux = jax.grad(loss_fn, has_aux=True)(params, b)
-            grads = pmean(grads, axis_name)
+            grads = pmean_flat(grads, axis_name)
             updates, opt_state = optimizer.update(grads, opt_state, params)
             aux["grad_norm"] = jnp.sqrt(sum(jnp.sum(jnp.square(g)) for g in jax.tree_util.tree_leaves(grads)))
             return (optax.apply_updates(params, updates), opt_state), aux
