@@ -119,7 +119,8 @@ def _patched(apply):
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--nets", default=",".join(sorted(nets.NETWORKS)))
+    # mlp reads a flat observation of a fixed target count: no 30-target latency, left out by default
+    ap.add_argument("--nets", default=",".join(sorted(n for n in nets.NETWORKS if n != "mlp")))
     ap.add_argument("--seconds", type=float, default=1.0)
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
     args = ap.parse_args(argv)

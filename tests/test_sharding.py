@@ -11,15 +11,18 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from jaxclass import nets
 from jaxclass.ppo.loss import Batch, ppo_loss
 
 
 def test_split_minibatch_gradient_equals_the_whole_minibatch():
     """Two devices' halves, advantages standardised with the global moments and gradients
     averaged (pmean), give the gradient and loss of the whole minibatch on one device."""
-    init, apply = nets.make("deepsets")
-    params = init(jax.random.PRNGKey(0), 9)
+    def apply(p, features, mask):  # a small network: the loss and its reductions are under test
+        h = jnp.tanh(jnp.sum(jnp.where(mask[:, None], features @ p["w"], 0.0), axis=0))
+        return h[:3], p["log_std"], jnp.sum(h * p["v"])
+
+    kp = jax.random.split(jax.random.PRNGKey(0), 2)
+    params = {"w": jax.random.normal(kp[0], (9, 4)), "log_std": jnp.full((3,), -0.5), "v": jax.random.normal(kp[1], (4,))}
     ks = jax.random.split(jax.random.PRNGKey(1), 6)
     b = 16
     batch = Batch(features=jax.random.normal(ks[0], (b, 3, 9)), mask=jnp.arange(3)[None] < jnp.array([1, 2, 3, 3] * 4)[:, None],
