@@ -5,9 +5,12 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from jaxclass.sim.goal_walkers import GoalWalkerParams, reached, time_to_collision, walker_step
+from jaxclass.sim import EnvParams
+from jaxclass.sim.goal_walkers import GoalWalkerParams, time_to_collision, walker_step
+from jaxclass.sim.randomize import reached
 
 P = GoalWalkerParams()
+GOAL_RADIUS = EnvParams().goal_radius  # m
 R = 0.6  # m, target radius
 
 
@@ -50,11 +53,11 @@ def test_lone_walker_reaches_goal_at_its_desired_speed():
     p, v, ps = _walk([[5.0, 5.0], [40.0, 40.0]], [[0.0, 0.0]] * 2, [[25.0, 5.0], [0.0, 0.0]], [1.2, 0.0],
                      [True, False], steps=400)
     d = np.linalg.norm(ps[:, 0] - np.array([25.0, 5.0]), axis=-1)
-    arrive = np.argmax(d < P.goal_radius) * 0.05
+    arrive = np.argmax(d < GOAL_RADIUS) * 0.05
     assert 16.5 < arrive < 19.0, arrive  # 20 m at 1.2 m/s after a 0.8 s ramp-up, straight line
     np.testing.assert_allclose(ps[:, 0, 1], 5.0, atol=1e-4)
     np.testing.assert_array_equal(ps[:, 1], np.broadcast_to([40.0, 40.0], ps[:, 1].shape))  # not walking
-    assert bool(reached(jnp.asarray(ps[int(arrive / 0.05) + 1, 0:1]), jnp.asarray([[25.0, 5.0]]), P)[0])
+    assert bool(reached(jnp.asarray(ps[int(arrive / 0.05) + 1, 0:1]), jnp.asarray([[25.0, 5.0]]), GOAL_RADIUS)[0])
 
 
 def test_two_walkers_heading_at_each_other_pass_without_touching():
@@ -63,7 +66,7 @@ def test_two_walkers_heading_at_each_other_pass_without_touching():
     gap = np.linalg.norm(ps[:, 0] - ps[:, 1], axis=-1)
     assert gap.min() > 2 * R + 0.5 * P.clearance, gap.min()  # no overlap, and the clearance is (mostly) kept
     assert np.abs(ps[:, :, 1] - 20.0).max() > 0.5  # they swerved
-    np.testing.assert_allclose(p, [[30.0, 20.0], [10.0, 20.0]], atol=P.goal_radius + 0.2)  # and arrived
+    np.testing.assert_allclose(p, [[30.0, 20.0], [10.0, 20.0]], atol=GOAL_RADIUS + 0.2)  # and arrived
 
 
 def test_walker_goes_around_a_static_target():
@@ -71,7 +74,7 @@ def test_walker_goes_around_a_static_target():
                      [True, False], steps=600)
     gap = np.linalg.norm(ps[:, 0] - ps[:, 1], axis=-1)
     assert gap.min() > 2 * R, gap.min()
-    assert np.linalg.norm(p[0] - [30.0, 20.0]) < P.goal_radius + 0.2
+    assert np.linalg.norm(p[0] - [30.0, 20.0]) < GOAL_RADIUS + 0.2
 
 
 @pytest.mark.parametrize("field, value", [("horizon_s", 0.0), ("num_headings", 0), ("accel", float("nan")),

@@ -31,10 +31,9 @@ class GoalWalkerParams:
     w_goal: float = 1.0
     w_speed: float = 0.5
     w_collision: float = 4.0
-    goal_radius: float = 0.5  # m, a goal counts as reached within this distance
 
     def __post_init__(self):
-        for name, lo in (("horizon_s", 0.0), ("clearance", -1e-9), ("accel", 0.0), ("goal_radius", 0.0)):
+        for name, lo in (("horizon_s", 0.0), ("clearance", -1e-9), ("accel", 0.0)):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > lo):
                 raise ValueError(f"GoalWalkerParams.{name} must be a finite number > {max(lo, 0)}, got {v!r}")
@@ -92,6 +91,3 @@ def walker_step(pos, vel, goal, desired_speed, walking, active, dt: float, radiu
     v = jnp.where(walking[:, None], v, 0.0)
     return pos + dt * v, v
 
-
-def reached(pos, goal, p: GoalWalkerParams = GoalWalkerParams()):
-    return jnp.sum((goal - pos) ** 2, -1) < p.goal_radius**2

@@ -50,6 +50,7 @@ class EnvParams:
     physics_substeps: int = 2  # collision substeps per dt (no tunnelling, see docs/api.md)
     separation_iters: int = 1  # Jacobi passes that push overlapping targets apart
     dynamics: str = "constant_velocity"  # or "social_forces" / "goal_walkers": walkers to random goals (docs/dynamics.md)
+    goal_radius: float = 0.5  # m, a walker within this distance of its goal gets a new one (both walker models)
     social: SocialForceParams = SocialForceParams()
     walkers: GoalWalkerParams = GoalWalkerParams()
 
@@ -104,6 +105,7 @@ class EnvParams:
             "near_m",
             "area_ref_px",
             "target_speed_max",
+            "goal_radius",
             "obs_pos_scale",
             "obs_vel_scale",
         ):

@@ -92,6 +92,11 @@ def sample_beliefs(key: jax.Array, params: EnvParams) -> jnp.ndarray:
     return (1.0 - a) * uniform + a * d
 
 
+def reached(pos: jnp.ndarray, goal: jnp.ndarray, radius: float) -> jnp.ndarray:
+    """(M,) bool: walker within `radius` m of its goal (`EnvParams.goal_radius`, both walker models)."""
+    return jnp.sum((goal - pos) ** 2, -1) < radius**2
+
+
 def goals_from_uniforms(u: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
     """Goal positions (..., 2) in m from uniforms, at least one diameter from the walls."""
     margin = 2.0 * params.target_radius

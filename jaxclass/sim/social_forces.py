@@ -6,8 +6,8 @@ simulator with `EnvParams(dynamics="social_forces")` (`jaxclass.sim.targets.move
         + sum_j w(e_i, -grad) * (-grad_r V(b_ij)),  V(b) = V0 exp(-b / sigma)     other walkers
         + sum_walls -grad_r U(r_iW),                U(r) = U0 exp(-r / R)         walls
 with the elliptical b of Helbing & Molnar:  2 b = sqrt((|r| + |r - v_j dt_s e_j|)^2 - (v_j dt_s)^2),
-r = x_i - x_j (b is taken between the bodies' surfaces, b - 2 body_radius: Helbing's
-pedestrians are points, our targets are 0.6 m cylinders), field-of-view weight w = 1 inside 2 phi = 200 deg of the walking direction, else
+r = x_i - x_j (b is taken between the bodies' surfaces, b - 2 radius with the targets' radius
+`EnvParams.target_radius`: Helbing's pedestrians are points, our targets are cylinders), field-of-view weight w = 1 inside 2 phi = 200 deg of the walking direction, else
 c = 0.5; speed capped at 1.3 v0. Parameters: docs/dynamics.md.
 """
 
@@ -31,8 +31,6 @@ class SocialForceParams:
     c_behind: float = 0.5  # weight outside the field of view
     speed_cap: float = 1.3  # x desired speed
     step_dt: float = 2.0  # s, dt_s in the elliptical b (Helbing & Molnar's value)
-    goal_radius: float = 0.5  # m, a goal counts as reached within this distance
-    body_radius: float = 0.6  # m, the targets' radius: b is measured between surfaces (b - 2 radius)
 
 
 def _b(r, vj, ej, p: SocialForceParams):
@@ -43,13 +41,14 @@ def _b(r, vj, ej, p: SocialForceParams):
     return 0.5 * jnp.sqrt(jnp.maximum((n1 + n2) ** 2 - step**2, 1e-12))
 
 
-def _pair_force(r, vj, ej, p: SocialForceParams):
-    """-grad_r V(b(r)) (2,)."""
-    return -jax.grad(lambda rr: p.v0 * jnp.exp(-(_b(rr, vj, ej, p) - 2.0 * p.body_radius) / p.sigma))(r)
+def _pair_force(r, vj, ej, radius: float, p: SocialForceParams):
+    """-grad_r V(b(r)) (2,), b measured between the surfaces of two bodies of `radius` m."""
+    return -jax.grad(lambda rr: p.v0 * jnp.exp(-(_b(rr, vj, ej, p) - 2.0 * radius) / p.sigma))(r)
 
 
-def forces(pos, vel, goal, desired_speed, active, arena_size: float, p: SocialForceParams = SocialForceParams()):
-    """Total social force (M, 2) on every walker (m/s^2); zero for inactive or static ones."""
+def forces(pos, vel, goal, desired_speed, active, arena_size: float, radius: float,
+           p: SocialForceParams = SocialForceParams()):
+    """Total social force (M, 2) on every walker (m/s^2) of `radius` m; zero for inactive or static ones."""
     m = pos.shape[0]
     to_goal = goal - pos
     e = to_goal / jnp.sqrt(jnp.sum(to_goal**2, -1, keepdims=True) + 1e-12)
@@ -57,9 +56,9 @@ def forces(pos, vel, goal, desired_speed, active, arena_size: float, p: SocialFo
     speed = jnp.sqrt(jnp.sum(vel**2, -1) + 1e-12)
     heading = jnp.where(speed[:, None] > 1e-3, vel / speed[:, None], e)
     r = pos[:, None, :] - pos[None, :, :]  # (M, M, 2): x_i - x_j
-    pair = jax.vmap(jax.vmap(_pair_force, in_axes=(0, None, None, None)), in_axes=(0, 0, 0, None))
+    pair = jax.vmap(jax.vmap(_pair_force, in_axes=(0, None, None, None, None)), in_axes=(0, 0, 0, None, None))
     # pair[j][i] layout: vmap over j outside, i inside
-    f = pair(jnp.swapaxes(r, 0, 1), speed, heading, p)  # (j, i, 2)
+    f = pair(jnp.swapaxes(r, 0, 1), speed, heading, radius, p)  # (j, i, 2)
     f = jnp.swapaxes(f, 0, 1)  # (i, j, 2): force on i from j
     # field of view: is -f (the direction of j as the force points away from it) in front of i?
     cos_half = math.cos(0.5 * p.fov)
@@ -75,10 +74,10 @@ def forces(pos, vel, goal, desired_speed, active, arena_size: float, p: SocialFo
     return jnp.where(active[:, None], f_drive + f_walkers + f_walls, 0.0)
 
 
-def social_step(pos, vel, goal, desired_speed, active, dt: float, arena_size: float,
+def social_step(pos, vel, goal, desired_speed, active, dt: float, arena_size: float, radius: float,
                 p: SocialForceParams = SocialForceParams()):
     """Semi-implicit Euler step of dt s: new (pos, vel), speed capped at speed_cap x desired."""
-    acc = forces(pos, vel, goal, desired_speed, active, arena_size, p)
+    acc = forces(pos, vel, goal, desired_speed, active, arena_size, radius, p)
     v = vel + dt * acc
     cap = p.speed_cap * desired_speed[:, None]
     s = jnp.sqrt(jnp.sum(v * v, -1, keepdims=True) + 1e-12)
@@ -86,6 +85,3 @@ def social_step(pos, vel, goal, desired_speed, active, dt: float, arena_size: fl
     v = jnp.where(active[:, None], v, 0.0)
     return pos + dt * v, v
 
-
-def reached(pos, goal, p: SocialForceParams = SocialForceParams()):
-    return jnp.sum((goal - pos) ** 2, -1) < p.goal_radius**2

@@ -11,9 +11,9 @@ import jax.numpy as jnp
 
 from jaxclass.sim.collisions import physics_substep, separate
 from jaxclass.sim.params import EnvParams
-from jaxclass.sim.randomize import goals_from_uniforms
 from jaxclass.sim import goal_walkers
-from jaxclass.sim.social_forces import reached, social_step
+from jaxclass.sim.randomize import goals_from_uniforms, reached
+from jaxclass.sim.social_forces import social_step
 
 
 def heading_of(vel: jnp.ndarray, previous: jnp.ndarray) -> jnp.ndarray:
@@ -64,11 +64,11 @@ def move_walkers(
             pos, vel = goal_walkers.walker_step(pos, vel, goal, desired_speed, walking, active, sub_dt,
                                                 params.target_radius, params.walkers)
         else:
-            pos, vel = social_step(pos, vel, goal, desired_speed, walking, sub_dt, params.arena_size, params.social)
+            pos, vel = social_step(pos, vel, goal, desired_speed, walking, sub_dt, params.arena_size,
+                                   params.target_radius, params.social)
         clipped = jnp.clip(pos, lo, hi)
         vel = jnp.where(clipped != pos, 0.0, vel)  # pressed against a wall: stop that component
         pos = separate(clipped, static, active, params)
-    arrived = goal_walkers.reached(pos, goal, params.walkers) if params.dynamics == "goal_walkers" \
-        else reached(pos, goal, params.social)
+    arrived = reached(pos, goal, params.goal_radius)
     goal = jnp.where((walking & arrived)[:, None], goals_from_uniforms(goal_u, params), goal)
     return pos, vel, heading_of(vel, heading), goal
