@@ -26,8 +26,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine  # noqa: E402
 from jaxclass import nets  # noqa: E402
+from jaxclass.features import CLASSIFIED, NUM_FEATURES  # noqa: E402
 
-D_IN = 9
+D_IN = NUM_FEATURES
 
 
 def _flops(compiled) -> float:
@@ -51,7 +52,7 @@ def _rate(fn, *args, seconds: float) -> float:
 def observations(key, batch, m):
     f = jax.random.normal(key, (batch, m, D_IN))
     mask = jnp.arange(m)[None, :] < jnp.maximum(1, (m * 3) // 4)
-    return f.at[..., 8].set(0.0), jnp.broadcast_to(mask, (batch, m))
+    return f.at[..., CLASSIFIED].set(0.0), jnp.broadcast_to(mask, (batch, m))
 
 
 def latency_ms(apply, params, m: int, repeats: int = 300) -> float:

@@ -45,6 +45,13 @@ class NonFiniteLoss(RuntimeError):
     pass
 
 
+def check_network(config: PPOConfig) -> PPOConfig:
+    """`config`, or a ValueError naming the field if its network is not one of `jaxclass.nets`."""
+    if config.network not in nets.NETWORKS:
+        raise ValueError(f"PPOConfig.network must be one of {sorted(nets.NETWORKS)}, got {config.network!r}")
+    return config
+
+
 def env_params_for(config: PPOConfig, phase: Phase) -> EnvParams:
     return EnvParams(min_targets=phase.min_targets, max_targets=phase.max_targets,
                      randomize_beliefs=config.randomize_beliefs)
@@ -212,7 +219,7 @@ def config_from_args(args, ap, check_teacher: bool = True) -> PPOConfig:
             config = PPOConfig.from_dict({**config.to_dict(), **data})
         overrides = {f.name: getattr(args, f.name) for f in dataclasses.fields(PPOConfig)
                      if getattr(args, f.name) is not None}
-        config = config.replace(**overrides)
+        config = check_network(config.replace(**overrides))
         if config.teacher and check_teacher:
             teacher_policy(config.teacher)  # a clear error now rather than after the first compile
         return config
@@ -259,6 +266,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
     Uses every device `jax.devices()` lists (all processes' after `jax.distributed.initialize`):
     the environments are split over them (`jaxclass.ppo.sharding`). With several processes every
     process calls `run` with the same arguments; only process 0 logs and writes the run folder."""
+    check_network(config)
     main_process = jax.process_index() == 0
     if not main_process:
         log = lambda *a, **k: None
@@ -449,7 +457,7 @@ def main(argv: list[str] | None = None) -> int:
         if not (args.resume / "config.json").exists():
             ap.error(f"--resume {args.resume}: no config.json there (not a run folder)")
         try:
-            config = PPOConfig.from_dict(json.loads((args.resume / "config.json").read_text()))
+            config = check_network(PPOConfig.from_dict(json.loads((args.resume / "config.json").read_text())))
         except (ValueError, TypeError, json.JSONDecodeError) as err:
             ap.error(f"--resume {args.resume}: {err}")
         out, resume = args.resume, True

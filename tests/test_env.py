@@ -194,9 +194,14 @@ def test_observation_features_by_hand():
     from jaxclass.sim.observation import observe
     o = observe(s, P)
     f = np.asarray(o.features[0])
+    from jaxclass import features as col  # the named columns the networks read
+    assert f.shape == (col.NUM_FEATURES,) == (P.obs_dim,)
     # 5 m straight ahead in the body frame; moving to the drone's right (-y); facing right
-    np.testing.assert_allclose(f[:6], [0.5, 0.0, 0.0, -0.5, 0.0, -1.0], atol=1e-6)
-    np.testing.assert_allclose(f[6:], [1.0, 1.0, 0.0], atol=1e-6)
+    np.testing.assert_allclose(f[col.REL_POS], [0.5, 0.0], atol=1e-6)
+    np.testing.assert_allclose(f[col.REL_VEL], [0.0, -0.5], atol=1e-6)
+    np.testing.assert_allclose(f[col.FACING], [0.0, -1.0], atol=1e-6)
+    np.testing.assert_allclose(f[[col.BELIEF_ENTROPY, col.MEASUREMENT_ENTROPY, col.CLASSIFIED]], [1.0, 1.0, 0.0],
+                               atol=1e-6)
     assert np.all(np.asarray(o.features[1:]) == 0) and o.mask.tolist() == [True] + [False] * (P.max_targets - 1)
     np.testing.assert_allclose(float(normalized_entropy(jnp.array([0.5, 0.5]))), 1.0)
 

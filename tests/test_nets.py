@@ -7,17 +7,18 @@ import numpy as np
 import pytest
 
 from jaxclass import nets
+from jaxclass.features import CLASSIFIED, NUM_FEATURES
 from jaxclass.nets.lstm_policy import LSTMConfig, read_sequence, reading_order
 
-D_IN = 9
+D_IN = NUM_FEATURES
 NAMES = sorted(set(nets.NETWORKS) - {"mlp"})  # the set networks; mlp is tested on its own below
 
 
 def _obs(seed, m=7, real=5, classified=(1,)):
     rng = np.random.default_rng(seed)
     f = rng.normal(size=(m, D_IN)).astype(np.float32)
-    f[:, 8] = 0.0
-    f[list(classified), 8] = 1.0
+    f[:, CLASSIFIED] = 0.0
+    f[list(classified), CLASSIFIED] = 1.0
     mask = np.arange(m) < real
     f[~mask] = 0.0
     return jnp.asarray(f), jnp.asarray(mask)

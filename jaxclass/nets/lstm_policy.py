@@ -13,13 +13,11 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
+from jaxclass.features import CLASSIFIED, REL_POS  # columns written by jaxclass.sim.observation
 from jaxclass.nets.config_checks import check_dims
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.lstm_cell import init_lstm_cell, lstm_cell
-
-REL_POS = slice(0, 2)  # feature columns of the relative position (jaxclass.sim.observation)
-CLASSIFIED = 8  # feature column of the classified flag
 
 
 @dataclasses.dataclass(frozen=True)

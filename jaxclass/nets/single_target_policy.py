@@ -14,7 +14,7 @@ import jax.numpy as jnp
 from jaxclass.nets.config_checks import check_hidden
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
-from jaxclass.nets.lstm_policy import CLASSIFIED, REL_POS
+from jaxclass.features import CLASSIFIED, REL_POS
 
 
 @dataclasses.dataclass(frozen=True)

@@ -69,10 +69,10 @@ class PPOConfig:
     distill_learning_rate: float = 1e-3
 
     def __post_init__(self):
-        from jaxclass.nets import NETWORKS
-
-        if self.network not in NETWORKS:
-            raise ValueError(f"PPOConfig.network must be one of {sorted(NETWORKS)}, got {self.network!r}")
+        # the learner knows no network: the name is checked where networks are built
+        # (jaxclass.train.check_network, jaxclass.nets.make)
+        if not isinstance(self.network, str) or not self.network:
+            raise ValueError(f"PPOConfig.network must be a network name, got {self.network!r}")
         if not isinstance(self.phases, tuple) or not self.phases or not all(isinstance(p, Phase) for p in self.phases):
             raise ValueError(f"PPOConfig.phases must be a non-empty tuple of Phase, got {self.phases!r}")
         _int(self, "num_envs", 1, 10**7)

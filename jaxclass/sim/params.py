@@ -13,6 +13,7 @@ import math
 import jax
 
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
+from jaxclass.features import NUM_FEATURES
 from jaxclass.sim.goal_walkers import GoalWalkerParams
 from jaxclass.sim.social_forces import SocialForceParams
 
@@ -184,8 +185,8 @@ class EnvParams:
 
     @property
     def obs_dim(self) -> int:
-        """Length of one target's feature vector (see `jaxclass.sim.observation`)."""
-        return 9
+        """Length of one target's feature vector (`jaxclass.features`, `jaxclass.sim.observation`)."""
+        return NUM_FEATURES
 
     def replace(self, **changes) -> "EnvParams":
         """A copy with some fields changed (validated again)."""

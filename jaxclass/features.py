@@ -1,0 +1,13 @@
+"""The layout of one target's observation features: named columns shared by the simulator
+(`jaxclass.sim.observation` writes them) and the networks that read particular columns (the
+single-target and LSTM policies pick targets by distance and classified flag). A constants-only
+module below both layers, so neither imports the other. Body frame: x forward, y left.
+"""
+
+REL_POS = slice(0, 2)  # (target - drone) position / EnvParams.obs_pos_scale
+REL_VEL = slice(2, 4)  # (target - drone) velocity / EnvParams.obs_vel_scale
+FACING = slice(4, 6)  # (cos, sin) of target heading - drone yaw
+BELIEF_ENTROPY = 6  # normalised entropy of the belief, [0, 1]
+MEASUREMENT_ENTROPY = 7  # normalised entropy of the current measurement, 1 if unseen
+CLASSIFIED = 8  # classified flag, 0 or 1
+NUM_FEATURES = 9  # EnvParams.obs_dim
