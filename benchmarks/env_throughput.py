@@ -6,7 +6,8 @@ Random-action rollouts with auto-reset, full step (physics, occlusion, classifie
 reward, observation). JAX runs `lax.scan` over a chunk of steps (compilation excluded), once with
 `jax.vmap(step)` (resets every episode's candidate fresh state each step) and once with
 `step_batch` (resets only the finished ones, identical results); NumPy loops over
-`benchmarks/numpy_env.step`, which also resets only the finished episodes. Each side is timed for at least `--seconds` of wall time.
+`benchmarks/numpy_env.step`, which also resets only the finished episodes. Each side is timed
+for at least `--seconds` of wall time.
 Prints a table, writes `benchmarks/results/env_throughput-<backend>.json`.
 """
 

@@ -82,7 +82,8 @@ def throughput(apply, params, batch: int, m: int, seconds: float) -> dict:
         return jnp.sum(mean) + jnp.sum(log_std) + jnp.sum(value)
 
     out = {}
-    for name, fn, args in (("forward", jax.jit(fwd), (params, f, mask)), ("forward_backward", jax.jit(jax.grad(loss)), (params, f, mask))):
+    for name, fn, args in (("forward", jax.jit(fwd), (params, f, mask)),
+                           ("forward_backward", jax.jit(jax.grad(loss)), (params, f, mask))):
         compiled = fn.lower(*args).compile()
         rate = _rate(compiled, *args, seconds=seconds)
         out[name] = {"samples_per_s": rate * batch, "gflops": _flops(compiled) * rate / 1e9}

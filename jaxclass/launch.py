@@ -5,10 +5,11 @@ host, per GPU, or per CPU core) with CPU collectives over Gloo; afterwards `jax.
 every process's devices and `jaxclass.train.run` splits the environments over all of them.
 On one machine the fastest layout measured is one process with one XLA CPU device per core
 (`request_cpu_devices`, the CLI's default `--cpu-devices auto`): the per-minibatch gradient mean
-is then an in-process all-reduce. `spawn_local(argv, n)` starts `n` copies of `python -m jaxclass.train argv` on this machine, each
-pinned to its own share of the CPU cores, joined over Gloo (the same path as several hosts, so
-it can be tried on one machine; docs/training.md gives the measured cost), waits for them, and returns the first failing exit status. Process 0 prints and writes the run folder;
-the others stay quiet unless they fail.
+is then an in-process all-reduce. `spawn_local(argv, n)` starts `n` copies of
+`python -m jaxclass.train argv` on this machine, each pinned to its own share of the CPU cores
+and joined over Gloo (the path of several hosts, so it can be tried on one machine;
+docs/training.md gives its measured cost), waits for them, and returns the first failing exit
+status. Process 0 prints and writes the run folder; the others stay quiet unless they fail.
 """
 
 from __future__ import annotations

@@ -191,7 +191,8 @@ def make_parser() -> argparse.ArgumentParser:
     par.add_argument("--cpu-cores", metavar="LIST", help="pin this process to these CPU cores, e.g. 0 or 0,2-3")
     par.add_argument("--coordinator", help=f"HOST:PORT of process 0 of a multi-process job (or ${launch.ENV_COORDINATOR})")
     par.add_argument("--num-processes", type=int, help=f"processes in the job (or ${launch.ENV_NUM_PROCESSES})")
-    par.add_argument("--process-id", type=int, help=f"this process's index, 0 writes the run folder (or ${launch.ENV_PROCESS_ID})")
+    par.add_argument("--process-id", type=int,
+                     help=f"this process's index, 0 writes the run folder (or ${launch.ENV_PROCESS_ID})")
     fields = ap.add_argument_group("PPOConfig fields (override preset and --config)")
     for f in dataclasses.fields(PPOConfig):
         flag = "--" + f.name.replace("_", "-")
@@ -352,7 +353,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
                 log(f"[{stage} {phase.min_targets}-{phase.max_targets} targets] "
                     f"update {total_updates:>5}  steps {total_steps:>12,}  {rate:>8,.0f} steps/s  "
                     f"return {_fmt(last.get('episode_return'), '8.1f')}  "
-                    f"classified {_fmt(None if last.get('classified_fraction') is None else 100 * last['classified_fraction'], '5.1f')}%  "
+                    f"classified {_fmt(None if last.get('classified_fraction') is None else 100 * last['classified_fraction'], '5.1f')}%  "  # noqa: E501
                     f"{loss}  ETA {time.strftime('%H:%M:%S', time.gmtime(eta))}", flush=True)
                 if on_chunk is not None and main_process:
                     on_chunk(ts, phase_i, total_steps)

@@ -11,18 +11,18 @@ from jaxclass.sim.pose_library import build_library, relative_pose
 
 D = np.linspace(1.0, 15.0, 29)
 B = np.radians(np.linspace(-60, 60, 25))
-O = np.radians(np.linspace(-180, 180, 37))
+ORI = np.radians(np.linspace(-180, 180, 37))
 
 
 @pytest.fixture(scope="module")
 def library(tmp_path_factory):
     path = tmp_path_factory.mktemp("lib") / "lib.npz"
-    np.savez(path, **build_library(EnvParams(), D, B, O))
+    np.savez(path, **build_library(EnvParams(), D, B, ORI))
     return str(path)
 
 
 def _target_at(i, j, k):
-    d, b, o = D[i], B[j], O[k]
+    d, b, o = D[i], B[j], ORI[k]
     pos = np.array([d * np.cos(b), d * np.sin(b)], np.float32) + 20.0
     heading = np.arctan2(-(pos[1] - 20.0), -(pos[0] - 20.0)) + o
     return pos, np.float32(heading)
@@ -35,7 +35,7 @@ def test_readings_match_synthetic_model_at_grid_poses(library):
     drone = jnp.array([20.0, 20.0])
     hits = 0
     for _ in range(60):
-        i, j, k = rng.integers(len(D)), rng.integers(len(B)), rng.integers(len(O))
+        i, j, k = rng.integers(len(D)), rng.integers(len(B)), rng.integers(len(ORI))
         pos, heading = _target_at(i, j, k)
         cls = jnp.array([rng.integers(2)], jnp.int32)
         args = (drone, jnp.asarray(0.0), jnp.asarray(pos)[None], jnp.asarray([heading]), cls, jnp.ones(1, bool),
@@ -48,7 +48,7 @@ def test_readings_match_synthetic_model_at_grid_poses(library):
     assert hits > 5  # some grid poses carried evidence: the comparison covers more than uniforms
     d, b, o = relative_pose(drone, jnp.asarray(0.0), jnp.asarray(pos)[None], jnp.asarray([heading]))
     np.testing.assert_allclose([float(d[0]), float(b[0]), float(o[0])],
-                               [D[i], B[j], (O[k] + np.pi) % (2 * np.pi) - np.pi], atol=1e-4)
+                               [D[i], B[j], (ORI[k] + np.pi) % (2 * np.pi) - np.pi], atol=1e-4)
 
 
 def test_occlusion_still_applies(library):

@@ -4,7 +4,6 @@
 import os
 import subprocess
 import sys
-import textwrap
 from pathlib import Path
 
 import jax
@@ -34,8 +33,8 @@ def test_split_minibatch_gradient_equals_the_whole_minibatch():
     halves = jax.tree_util.tree_map(lambda x: x.reshape((2, b // 2) + x.shape[1:]), batch)
 
     def per_device(bt):
-        (l, _), g = jax.value_and_grad(loss, has_aux=True)(params, bt, "data")
-        return jax.lax.pmean((l, g), "data")
+        (value, _), g = jax.value_and_grad(loss, has_aux=True)(params, bt, "data")
+        return jax.lax.pmean((value, g), "data")
 
     split, g_split = jax.vmap(per_device, axis_name="data")(halves)
     np.testing.assert_allclose(np.asarray(split), float(whole), rtol=1e-5)

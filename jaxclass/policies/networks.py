@@ -60,7 +60,8 @@ def load_policy(path) -> tuple[str, dict]:
     """(network, parameters stacked over seeds) of a `save_policy` file, checked against the
     network's parameter tree; raises `jaxclass.files.ArtifactError` with one line otherwise."""
     meta = files.read_meta(path)
-    network, obs_dim = meta.get("network") if isinstance(meta, dict) else None, meta.get("obs_dim") if isinstance(meta, dict) else None
+    meta = meta if isinstance(meta, dict) else {}
+    network, obs_dim = meta.get("network"), meta.get("obs_dim")
     if network not in nets.NETWORKS or isinstance(obs_dim, bool) or not isinstance(obs_dim, int) or obs_dim < 1:
         raise files.ArtifactError(f"{path}: names no known network and observation size "
                                   f"(network {network!r}, obs_dim {obs_dim!r})")

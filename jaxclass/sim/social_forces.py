@@ -7,8 +7,9 @@ simulator with `EnvParams(dynamics="social_forces")` (`jaxclass.sim.targets.move
         + sum_walls -grad_r U(r_iW),                U(r) = U0 exp(-r / R)         walls
 with the elliptical b of Helbing & Molnar:  2 b = sqrt((|r| + |r - v_j dt_s e_j|)^2 - (v_j dt_s)^2),
 r = x_i - x_j (b is taken between the bodies' surfaces, b - 2 radius with the targets' radius
-`EnvParams.target_radius`: Helbing's pedestrians are points, our targets are cylinders), field-of-view weight w = 1 inside 2 phi = 200 deg of the walking direction, else
-c = 0.5; speed capped at 1.3 v0. Parameters: docs/dynamics.md.
+`EnvParams.target_radius`: Helbing's pedestrians are points, our targets are cylinders),
+field-of-view weight w = 1 inside 2 phi = 200 deg of the walking direction, else c = 0.5;
+speed capped at 1.3 v0. Parameters: docs/dynamics.md.
 """
 
 from __future__ import annotations
