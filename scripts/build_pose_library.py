@@ -8,10 +8,33 @@ orientation -180..180 deg. Use it with `EnvParams(pose_library="pose_library.npz
 
 import argparse
 
+import jax
+import jax.numpy as jnp
 import numpy as np
 
 from jaxclass.sim import EnvParams
-from jaxclass.sim.pose_library import build_library
+from jaxclass.sim.classifier import ClassifierNoise, classify
+from jaxclass.sim.drone import wrap_angle
+
+
+def build_library(params, d_grid, b_grid, o_grid) -> dict:
+    """A library from the synthetic model (no classifier errors, no occlusion) on the grids."""
+    p = params.replace(max_targets=1, error_rate=0.0, pose_library="")
+    c = p.num_classes
+
+    def reading(d, b, o, cls):
+        pos = jnp.stack([d * jnp.cos(b), d * jnp.sin(b)])[None]
+        heading = wrap_angle(jnp.arctan2(-pos[0, 1], -pos[0, 0]) + o)[None]
+        probs, _ = classify(jnp.zeros(2), jnp.asarray(0.0), pos, heading, cls[None], jnp.ones(1, bool),
+                            ClassifierNoise(u=jnp.ones(1)), p)
+        return probs[0]
+
+    f = jax.jit(jax.vmap(jax.vmap(jax.vmap(jax.vmap(reading, (None, None, None, 0)), (None, None, 0, None)),
+                                  (None, 0, None, None)), (0, None, None, None)))
+    probs = f(jnp.asarray(d_grid, jnp.float32), jnp.asarray(b_grid, jnp.float32), jnp.asarray(o_grid, jnp.float32),
+              jnp.arange(c))
+    return {"probs": np.asarray(probs), "d_grid": np.asarray(d_grid, np.float32),
+            "b_grid": np.asarray(b_grid, np.float32), "o_grid": np.asarray(o_grid, np.float32)}
 
 
 def main(argv=None) -> int:

@@ -7,7 +7,8 @@ import pytest
 
 from jaxclass.sim import EnvParams, reset, step
 from jaxclass.sim.classifier import ClassifierNoise, classify
-from jaxclass.sim.pose_library import build_library, relative_pose
+from jaxclass.sim.pose_library import relative_pose
+from scripts.build_pose_library import build_library
 
 D = np.linspace(1.0, 15.0, 29)
 B = np.radians(np.linspace(-60, 60, 25))

@@ -9,14 +9,13 @@ snapped to the nearest grid point and the reading looked up; occlusion is ray-ca
   its body-frame position); o: the target's facing relative to the direction target -> drone
   (0 = looking straight at the camera).
 File format (.npz): `probs`, `d_grid`, `b_grid`, `o_grid` (each grid regular, increasing).
-`build_library` makes one from the synthetic model (`scripts/build_pose_library.py`).
+`scripts/build_pose_library.py` builds one from the synthetic model (its `build_library`).
 """
 
 from __future__ import annotations
 
 import functools
 
-import jax
 import jax.numpy as jnp
 import numpy as np
 
@@ -63,25 +62,3 @@ def classify_library(drone_pos, drone_yaw, target_pos, target_heading, target_cl
     visible = line_of_sight(camera_centre(drone_pos, params), target_pos, active, params)
     detected = active & inside & visible & (jnp.max(probs, -1) > 1.0 / c + 1e-6)
     return jnp.where(detected[:, None], probs, 1.0 / c), detected
-
-
-def build_library(params, d_grid, b_grid, o_grid) -> dict:
-    """A library from the synthetic model (no classifier errors, no occlusion) on the grids."""
-    from jaxclass.sim.classifier import ClassifierNoise, classify
-
-    p = params.replace(max_targets=1, error_rate=0.0, pose_library="")
-    c = p.num_classes
-
-    def reading(d, b, o, cls):
-        pos = jnp.stack([d * jnp.cos(b), d * jnp.sin(b)])[None]
-        heading = wrap_angle(jnp.arctan2(-pos[0, 1], -pos[0, 0]) + o)[None]
-        probs, _ = classify(jnp.zeros(2), jnp.asarray(0.0), pos, heading, cls[None], jnp.ones(1, bool),
-                            ClassifierNoise(u=jnp.ones(1)), p)
-        return probs[0]
-
-    f = jax.jit(jax.vmap(jax.vmap(jax.vmap(jax.vmap(reading, (None, None, None, 0)), (None, None, 0, None)),
-                                  (None, 0, None, None)), (0, None, None, None)))
-    probs = f(jnp.asarray(d_grid, jnp.float32), jnp.asarray(b_grid, jnp.float32), jnp.asarray(o_grid, jnp.float32),
-              jnp.arange(c))
-    return {"probs": np.asarray(probs), "d_grid": np.asarray(d_grid, np.float32),
-            "b_grid": np.asarray(b_grid, np.float32), "o_grid": np.asarray(o_grid, np.float32)}
