@@ -5,6 +5,8 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from jaxclass.validate import check_float, check_int
+
 
 @dataclasses.dataclass(frozen=True)
 class QuadrotorParams:
@@ -26,9 +28,7 @@ class QuadrotorParams:
 
     def __post_init__(self):
         for f in dataclasses.fields(self):
-            v = getattr(self, f.name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
-                raise ValueError(f"QuadrotorParams.{f.name} must be finite and > 0, got {v!r}")
+            check_float(self, f.name, 0.0, open_lo=True)
 
     @property
     def u_max(self) -> tuple[float, float, float, float]:
@@ -50,15 +50,10 @@ class MPCParams:
 
     def __post_init__(self):
         for name in ("horizon", "iterations"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 10_000:
-                raise ValueError(f"MPCParams.{name} must be an int in [1, 10000], got {v!r}")
-        for name in ("learning_rate", "w_u", "w_g", "w_track", "w_vel"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
-                raise ValueError(f"MPCParams.{name} must be finite and >= 0, got {v!r}")
-        if self.learning_rate <= 0:
-            raise ValueError(f"MPCParams.learning_rate must be > 0, got {self.learning_rate}")
+            check_int(self, name, 1, 10_000)
+        check_float(self, "learning_rate", 0.0, open_lo=True)
+        for name in ("w_u", "w_g", "w_track", "w_vel"):
+            check_float(self, name, 0.0)
 
     def replace(self, **changes) -> "MPCParams":
         return dataclasses.replace(self, **changes)

@@ -1,14 +1,15 @@
-"""Validation shared by the network configs: clear errors naming the field and its range."""
+"""Validation shared by the network configs: clear errors naming the field and its range
+(`jaxclass.validate`, the one format of every settings class)."""
 
 from __future__ import annotations
+
+from jaxclass.validate import check_int
 
 
 def check_dims(config, *names: str, hi: int = 4096) -> None:
     """Each named field is an int in [1, hi]."""
     for name in names:
-        v = getattr(config, name)
-        if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= hi:
-            raise ValueError(f"{type(config).__name__}.{name} must be an int in [1, {hi}], got {v!r}")
+        check_int(config, name, 1, hi)
 
 
 def check_hidden(config, name: str = "hidden", hi: int = 4096) -> None:

@@ -21,6 +21,7 @@ import jax.numpy as jnp
 from jaxclass.policies.handcrafted import fly_to_viewpoint
 from jaxclass.sim import transition
 from jaxclass.sim.classifier import draw_noise
+from jaxclass.validate import check_int
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -38,9 +39,7 @@ class Planner:
         if not self.distances or not all(isinstance(d, (int, float)) and 0.0 <= d <= 50.0 for d in self.distances):
             raise ValueError(f"Planner.distances must be a non-empty tuple of metres in [0, 50], got {self.distances!r}")
         for name, hi in (("candidates", 1000), ("horizon", 10**4), ("replan", 10**4)):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= hi:
-                raise ValueError(f"Planner.{name} must be an int in [1, {hi}], got {v!r}")
+            check_int(self, name, 1, hi)
 
     def init(self, obs, state, params):
         return jnp.int32(-1), jnp.int32(0), jnp.int32(0)

@@ -9,21 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-
-def _int(obj, name, lo, hi, cls_name=None, hi_name=None):
-    v = getattr(obj, name)
-    cls_name = cls_name or type(obj).__name__
-    if isinstance(v, bool) or not isinstance(v, int):
-        raise ValueError(f"{cls_name}.{name} must be an int, got {v!r}")
-    if not lo <= v <= hi:
-        raise ValueError(f"{cls_name}.{name} must be in [{lo}, {hi_name + '=' + str(hi) if hi_name else hi}], got {v}")
-
-
-def _float(obj, name, lo, hi, open_lo=False):
-    v = getattr(obj, name)
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) \
-            or not ((v > lo) if open_lo else (v >= lo)) or v > hi:
-        raise ValueError(f"{type(obj).__name__}.{name} must be finite and in {'(' if open_lo else '['}{lo}, {hi}], got {v!r}")
+from jaxclass.validate import check_float, check_int
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,9 +22,9 @@ class Phase:
     max_targets: int
 
     def __post_init__(self):
-        _int(self, "steps", 1, 10**13, "Phase")
-        _int(self, "max_targets", 1, 1000, "Phase")
-        _int(self, "min_targets", 1, self.max_targets, "Phase", "max_targets")
+        check_int(self, "steps", 1, 10**13)
+        check_int(self, "max_targets", 1, 1000)
+        check_int(self, "min_targets", 1, self.max_targets, "max_targets")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -75,26 +61,26 @@ class PPOConfig:
             raise ValueError(f"PPOConfig.network must be a network name, got {self.network!r}")
         if not isinstance(self.phases, tuple) or not self.phases or not all(isinstance(p, Phase) for p in self.phases):
             raise ValueError(f"PPOConfig.phases must be a non-empty tuple of Phase, got {self.phases!r}")
-        _int(self, "num_envs", 1, 10**7)
-        _int(self, "rollout_steps", 1, 10**6)
-        _int(self, "minibatch_size", 1, self.num_envs * self.rollout_steps, hi_name="num_envs * rollout_steps")
-        _int(self, "num_epochs", 1, 1000)
-        _int(self, "seed", 0, 2**31 - 1)
-        _int(self, "num_seeds", 1, 1000)
-        _int(self, "updates_per_chunk", 1, 10**6)
-        _int(self, "distill_steps", 0, 10**13)
+        check_int(self, "num_envs", 1, 10**7)
+        check_int(self, "rollout_steps", 1, 10**6)
+        check_int(self, "minibatch_size", 1, self.num_envs * self.rollout_steps, hi_name="num_envs * rollout_steps")
+        check_int(self, "num_epochs", 1, 1000)
+        check_int(self, "seed", 0, 2**31 - 1)
+        check_int(self, "num_seeds", 1, 1000)
+        check_int(self, "updates_per_chunk", 1, 10**6)
+        check_int(self, "distill_steps", 0, 10**13)
         if not isinstance(self.teacher, str):
             raise ValueError(f"PPOConfig.teacher must be a string, got {self.teacher!r}")
         if self.distill_steps > 0 and not self.teacher:
             raise ValueError("PPOConfig.teacher must name a policy when distill_steps > 0")
-        _float(self, "distill_learning_rate", 0.0, math.inf, open_lo=True)
+        check_float(self, "distill_learning_rate", 0.0, math.inf, open_lo=True)
         for name in ("learning_rate", "max_grad_norm", "vf_clip", "kl_target"):
-            _float(self, name, 0.0, math.inf, open_lo=True)
+            check_float(self, name, 0.0, math.inf, open_lo=True)
         for name in ("ent_coef", "vf_coef", "kl_coef_init"):
-            _float(self, name, 0.0, math.inf)
+            check_float(self, name, 0.0, math.inf)
         for name in ("gamma", "gae_lambda"):
-            _float(self, name, 0.0, 1.0)
-        _float(self, "clip_eps", 0.0, 1.0, open_lo=True)
+            check_float(self, name, 0.0, 1.0)
+        check_float(self, "clip_eps", 0.0, 1.0, open_lo=True)
         if not isinstance(self.randomize_beliefs, bool):
             raise ValueError(f"PPOConfig.randomize_beliefs must be a bool, got {self.randomize_beliefs!r}")
 

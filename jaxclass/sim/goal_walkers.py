@@ -20,6 +20,8 @@ import math
 
 import jax.numpy as jnp
 
+from jaxclass.validate import check_float, check_int
+
 
 @dataclasses.dataclass(frozen=True)
 class GoalWalkerParams:
@@ -33,14 +35,13 @@ class GoalWalkerParams:
     w_collision: float = 4.0
 
     def __post_init__(self):
-        for name, lo in (("horizon_s", 0.0), ("clearance", -1e-9), ("accel", 0.0)):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > lo):
-                raise ValueError(f"GoalWalkerParams.{name} must be a finite number > {max(lo, 0)}, got {v!r}")
-        if not isinstance(self.num_headings, int) or not 1 <= self.num_headings <= 64:
-            raise ValueError(f"GoalWalkerParams.num_headings must be an int in [1, 64], got {self.num_headings!r}")
-        if not 0.0 <= self.max_deviation <= math.pi:
-            raise ValueError(f"GoalWalkerParams.max_deviation must be in [0, pi] rad, got {self.max_deviation!r}")
+        for name in ("horizon_s", "accel"):
+            check_float(self, name, 0.0, open_lo=True)
+        check_float(self, "clearance", 0.0)
+        for name in ("w_goal", "w_speed", "w_collision"):
+            check_float(self, name, 0.0)
+        check_int(self, "num_headings", 1, 64)
+        check_float(self, "max_deviation", 0.0, math.pi)
 
 
 def time_to_collision(rel_pos, rel_vel, reach: float):

@@ -14,6 +14,7 @@ import jax
 
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass.features import NUM_FEATURES
+from jaxclass.validate import check_float, check_int
 from jaxclass.sim.goal_walkers import GoalWalkerParams
 from jaxclass.sim.social_forces import SocialForceParams
 
@@ -86,14 +87,14 @@ class EnvParams:
     obs_vel_scale: float = 2.0  # m/s, relative velocities are divided by this
 
     def __post_init__(self) -> None:
-        _check_int(self, "max_targets", 1, 1000)
-        _check_int(self, "min_targets", 1, self.max_targets, hi_name="max_targets")
-        _check_int(self, "num_classes", 2, 10_000)
-        _check_int(self, "max_steps", 1, 10**9)
-        _check_int(self, "physics_substeps", 1, 64)
-        _check_int(self, "separation_iters", 0, 64)
-        _check_int(self, "image_width", 1, 100_000)
-        _check_int(self, "image_height", 1, 100_000)
+        check_int(self, "max_targets", 1, 1000)
+        check_int(self, "min_targets", 1, self.max_targets, hi_name="max_targets")
+        check_int(self, "num_classes", 2, 10_000)
+        check_int(self, "max_steps", 1, 10**9)
+        check_int(self, "physics_substeps", 1, 64)
+        check_int(self, "separation_iters", 0, 64)
+        check_int(self, "image_width", 1, 100_000)
+        check_int(self, "image_height", 1, 100_000)
         for name in (
             "dt",
             "arena_size",
@@ -110,18 +111,18 @@ class EnvParams:
             "obs_pos_scale",
             "obs_vel_scale",
         ):
-            _check_float(self, name, 0.0, math.inf, open_lo=True)
+            check_float(self, name, 0.0, math.inf, open_lo=True)
         for name in ("w_J", "w_l", "w_H", "w_t", "w_a", "target_speed_mean", "target_speed_std",
                      "min_area_px", "skew_gain"):
-            _check_float(self, name, 0.0, math.inf)
-        _check_float(self, "b_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True,
+            check_float(self, name, 0.0, math.inf)
+        check_float(self, "b_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True,
                      lo_text="1/num_classes")
-        _check_float(self, "p_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True,
+        check_float(self, "p_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True,
                      lo_text="1/num_classes")
-        _check_float(self, "static_fraction", 0.0, 1.0)
-        _check_float(self, "error_rate", 0.0, 1.0)
-        _check_float(self, "outside_penalty", 0.0, 1.0)
-        _check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
+        check_float(self, "static_fraction", 0.0, 1.0)
+        check_float(self, "error_rate", 0.0, 1.0)
+        check_float(self, "outside_penalty", 0.0, 1.0)
+        check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
         if not isinstance(self.pose_library, str):
             raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
                              f"got {self.pose_library!r}")
@@ -191,36 +192,6 @@ class EnvParams:
     def replace(self, **changes) -> "EnvParams":
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
-
-
-def _check_int(p: EnvParams, name: str, lo: int, hi: int, hi_name: str | None = None) -> None:
-    v = getattr(p, name)
-    if isinstance(v, bool) or not isinstance(v, int):
-        raise ValueError(f"EnvParams.{name} must be an int, got {v!r}")
-    if not lo <= v <= hi:
-        hi_text = f"{hi_name}={hi}" if hi_name else str(hi)
-        raise ValueError(f"EnvParams.{name} must be in [{lo}, {hi_text}], got {v}")
-
-
-def _check_float(
-    p: EnvParams,
-    name: str,
-    lo: float,
-    hi: float,
-    open_lo: bool = False,
-    open_hi: bool = False,
-    lo_text: str | None = None,
-) -> None:
-    v = getattr(p, name)
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise ValueError(f"EnvParams.{name} must be a number, got {v!r}")
-    ok = math.isfinite(v) and (v > lo if open_lo else v >= lo) and (v < hi if open_hi else v <= hi)
-    if not ok:
-        lb = "(" if open_lo else "["
-        rb = ")" if open_hi else "]"
-        raise ValueError(
-            f"EnvParams.{name} must be finite and in {lb}{lo_text or lo}, {hi}{rb}, got {v}"
-        )
 
 
 # EnvParams is a pytree with no leaves: its value lives in the tree structure, so `jax.jit`
