@@ -131,11 +131,14 @@ def main(argv: list[str] | None = None) -> int:
         if n not in nets.NETWORKS:
             ap.error(f"--nets: unknown network {n!r}; known: {', '.join(sorted(nets.NETWORKS))}")
     info = machine.describe()
-    print(f"machine: {machine.headline(info)}")
+    lines = [f"machine: {machine.headline(info)}"]
+    print(lines[-1])
     peak = matmul_gflops(args.seconds)
-    print(f"reference: 2048x2048 float32 matmul {peak:,.1f} GFLOP/s")
-    print(f"{'network':<14} {'act ms (30 tg)':>14} {'batch':>6} {'fwd samples/s':>14} {'fwd GFLOP/s':>11}"
-          f" {'f+b samples/s':>14} {'f+b GFLOP/s':>11}")
+    lines.append(f"reference: 2048x2048 float32 matmul {peak:,.1f} GFLOP/s")
+    print(lines[-1])
+    lines.append(f"{'network':<18} {'act ms (30 tg)':>14} {'batch':>6} {'fwd samples/s':>14} {'fwd GFLOP/s':>11}"
+                 f" {'f+b samples/s':>14} {'f+b GFLOP/s':>11}")
+    print(lines[-1])
     rows = []
     if "attention" in names:
         names.insert(names.index("attention") + 1, "attention-autodiff")
@@ -146,10 +149,12 @@ def main(argv: list[str] | None = None) -> int:
         for batch in (256, 4096):
             t = throughput(apply, params, batch, 12, args.seconds)
             rows.append({"network": name, "latency_ms_30_targets": lat, "batch": batch, "targets": 12, **t})
-            print(f"{name:<14} {lat:>14.3f} {batch:>6} {t['forward']['samples_per_s']:>14,.0f}"
-                  f" {t['forward']['gflops']:>11.2f} {t['forward_backward']['samples_per_s']:>14,.0f}"
-                  f" {t['forward_backward']['gflops']:>11.2f}", flush=True)
-    path = machine.write_result(args.out, "nets_throughput", info, {"matmul_gflops": peak, "rows": rows})
+            lines.append(f"{name:<18} {lat:>14.3f} {batch:>6} {t['forward']['samples_per_s']:>14,.0f}"
+                         f" {t['forward']['gflops']:>11.2f} {t['forward_backward']['samples_per_s']:>14,.0f}"
+                         f" {t['forward_backward']['gflops']:>11.2f}")
+            print(lines[-1], flush=True)
+    path = machine.write_result(args.out, "nets_throughput", info, {"matmul_gflops": peak, "rows": rows},
+                                text="\n".join(lines))
     print(f"wrote {path}")
     return 0
 
