@@ -25,47 +25,15 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from jaxclass import pretrained
-from jaxclass.files import ArtifactError
-from jaxclass.policies import handcrafted, load_policy, network_policies, planner, random_policy, teacher_policy
+from jaxclass.policies.by_name import PolicySpecError, policies_by_name
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
 
-POLICY = "policy.npz"  # in a run folder of python -m jaxclass.train
-BUILTIN = {"random": random_policy, "handcrafted": handcrafted, "planner": planner}
-NEAREST = "single_target_nearest"
 DEFAULT_TARGETS = "1,5,10,15,20,25,30,35,40"
 
 
 class UsageError(ValueError):
     pass
-
-
-def load_policies(spec: str) -> dict:
-    """name -> list of policies (one per training seed; built-ins have one)."""
-    out = {}
-    for name in [s for s in spec.split(",") if s]:
-        if name in BUILTIN:
-            out[name] = [BUILTIN[name]]
-            continue
-        if name == NEAREST:  # the shipped single-target network without the sequential memory
-            out[name] = [teacher_policy("single_target")]
-            continue
-        if name in pretrained.available():
-            network, params, _ = pretrained.load(name)
-            out[name] = network_policies(network, params)
-            continue
-        if not Path(name).is_dir():
-            raise UsageError(f"--policy: {name!r} is neither a built-in ({', '.join(BUILTIN)}), a shipped policy "
-                             f"({', '.join(pretrained.available()) or 'none'}) nor a run folder")
-        try:
-            network, params = load_policy(Path(name) / POLICY)
-        except ArtifactError as err:
-            raise UsageError(f"--policy: {err} (a run folder has policy.npz once its training ended)")
-        if network == "mlp":
-            raise UsageError(f"--policy: {name!r} is a flat mlp policy, tied to its training target count")
-        out[Path(name).name] = network_policies(network, params)
-    return out
 
 
 def cell_metrics(classified_series, num_targets, num_misclassified, observed_series, t_index: int) -> dict:
@@ -228,14 +196,14 @@ def main(argv: list[str] | None = None) -> int:
             raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
         if not 0 < args.time_s <= EnvParams().max_steps * EnvParams().dt:
             raise UsageError(f"--time-s must be in (0, {EnvParams().max_steps * EnvParams().dt:g}], got {args.time_s}")
-        policies = load_policies(args.policy)
+        policies = policies_by_name(args.policy)
         if not policies:
             raise UsageError("--policy: give at least one policy")
         targets = _ints(args.targets)
         dynamics = [d for d in args.dynamics.split(",") if d]
         drone = "quadrotor" if args.drone == "mpc" else "first_order"
         results = evaluate(policies, targets, dynamics, drone, args.episodes, args.seed, args.time_s)
-    except UsageError as err:
+    except (UsageError, PolicySpecError) as err:
         ap.error(str(err))
     write_outputs(results, args.out)
     print(f"wrote {args.out}/results.json, results.md and figures")

@@ -17,13 +17,17 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from jaxclass.evaluate import UsageError, load_policies
+from jaxclass.policies.by_name import PolicySpecError, policies_by_name
 from jaxclass.policies.sequential import as_stateful
 from jaxclass.sim import EnvParams, reset, transition
 from jaxclass.sim.camera import camera_centre
 from jaxclass.sim.classifier import draw_noise
 from jaxclass.sim.observation import observe
 from jaxclass.sim.occlusion import line_of_sight
+
+
+class UsageError(ValueError):
+    pass
 
 
 def episode_states(policy, params: EnvParams, seed: int) -> list:
@@ -119,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
         for name, lo, hi in (("stride", 1, 1000), ("fps", 1, 120), ("dpi", 20, 600)):
             if not lo <= getattr(args, name) <= hi:
                 raise UsageError(f"--{name} must be in [{lo}, {hi}], got {getattr(args, name)}")
-        policies = load_policies(args.policy)
+        policies = policies_by_name(args.policy)
         if len(policies) != 1:
             raise UsageError("--policy: give exactly one policy")
         policy = next(iter(policies.values()))[0]
@@ -131,7 +135,7 @@ def main(argv: list[str] | None = None) -> int:
             raise UsageError(str(err))
         states = episode_states(policy, params, args.seed)
         frames = animate(states, params, args.out, args.fps, args.stride, args.dpi)
-    except UsageError as err:
+    except (UsageError, PolicySpecError) as err:
         ap.error(str(err))
     print(f"wrote {args.out} ({frames} frames, {len(states) - 1} steps)")
     return 0

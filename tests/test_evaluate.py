@@ -86,7 +86,9 @@ def test_single_target_network_runs_sequentially():
     p = EnvParams(min_targets=4, max_targets=4)
     params = init(jax.random.PRNGKey(0), p.obs_dim)
     stacked = jax.tree_util.tree_map(lambda x: x[None], params)
-    [pol] = evaluate.network_policies("single_target", stacked)
+    from jaxclass.policies import network_policies
+
+    [pol] = network_policies("single_target", stacked)
     assert isinstance(pol, Sequential)
     obs, state = reset(jax.random.PRNGKey(1), p)
     a, j = pol(jax.random.PRNGKey(2), obs, state, p, jax.numpy.int32(3))

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from jaxclass import nets, pretrained
-from jaxclass.evaluate import load_policies
+from jaxclass.policies.by_name import policies_by_name
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
 
@@ -47,7 +47,7 @@ def test_every_shipped_policy_has_a_threshold():
 
 @pytest.mark.parametrize("name", pretrained.available())
 def test_shipped_policy_still_classifies(name):
-    [policy] = load_policies(name)[name][:1]
+    [policy] = policies_by_name(name)[name][:1]
     s = run_episodes(jax.random.PRNGKey(2026), policy, EPISODES, 24)
     pct = 100.0 * float(np.sum(s["num_classified"]) / np.sum(s["num_targets"]))
     wrong = 100.0 * float(np.sum(s["num_misclassified"]) / np.sum(s["num_targets"]))
