@@ -34,7 +34,7 @@ from jax.sharding import PartitionSpec as P
 from jaxclass.ppo import PRESETS, Phase, PPOConfig, checkpoint, make_trainer
 from jaxclass.ppo.distill import DistillState, make_distiller
 from jaxclass.ppo.sharding import DATA, data_mesh, place, shard_stage, state_specs, to_host
-from jaxclass.ppo.trainer import TrainState
+from jaxclass.ppo.trainer import TrainState, check_shards
 from jaxclass.sim import EnvParams, reset, step_batch
 
 CHECKPOINT = "checkpoint.npz"
@@ -471,10 +471,10 @@ def main(argv: list[str] | None = None) -> int:
         out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
         resume = False
     if args.local_processes > 1:
-        for name in ("num_envs", "minibatch_size"):
-            if getattr(config, name) % args.local_processes:
-                ap.error(f"PPOConfig.{name} ({getattr(config, name)}) must be a multiple of --local-processes "
-                         f"({args.local_processes})")
+        try:
+            check_shards(config, args.local_processes)
+        except ValueError as err:
+            ap.error(f"{err} (--local-processes)")
         return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),
                                   args.local_processes)
     if args.cpu_devices == "auto":
@@ -492,9 +492,10 @@ def main(argv: list[str] | None = None) -> int:
     if config.teacher and not resume:
         config_from_args(args, ap)  # the teacher's check, now that JAX may start
     devices = jax.device_count()
-    for name in ("num_envs", "minibatch_size"):
-        if getattr(config, name) % devices:
-            ap.error(f"PPOConfig.{name} ({getattr(config, name)}) must be a multiple of the number of devices ({devices})")
+    try:
+        check_shards(config, devices)
+    except ValueError as err:
+        ap.error(str(err))
     try:
         run(config, out, resume, stop_after=args.stop_after)
     except checkpoint.ArtifactError as err:  # a checkpoint of another configuration

@@ -30,7 +30,7 @@ import optax
 
 from jaxclass.ppo import distribution as dist
 from jaxclass.ppo.config import PPOConfig
-from jaxclass.ppo.sharding import local_key, pmean, psum
+from jaxclass.ppo.sharding import local_key, pmean, psum, rollout_keys
 from jaxclass.ppo.trainer import EPISODE_KEYS, bootstrap_gae, check_shards, minibatch_epochs
 
 
@@ -117,15 +117,10 @@ def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: C
                        trunc=trunc, final_value=final_value, teacher=use_teacher.astype(jnp.float32))
             return (env_state2, obs2, t_carry, key), (out, episode)
 
-        if axis_name is None:
-            key0 = ds.key
-        else:  # the carried key differs per device; the state's key stays replicated
-            next_key, k_roll = jax.random.split(ds.key)
-            key0 = local_key(k_roll, axis_name)
+        key0, next_key = rollout_keys(ds.key, axis_name)
         (env_state, obs, t_carry, key), (traj, episode) = jax.lax.scan(
             body, (ds.env_state, ds.obs, ds.teacher_carry, key0), None, length=t_len)
-        if axis_name is not None:
-            key = next_key
+        key = key if next_key is None else next_key
         last_value = v_apply(ds.params, obs.features, obs.mask)[2]
         _, target = bootstrap_gae(traj, last_value, config)
         flat = lambda x: x.reshape((n * t_len,) + x.shape[2:])

@@ -40,6 +40,17 @@ def local_key(key: jax.Array, axis_name: str | None) -> jax.Array:
     return key if axis_name is None else jax.random.fold_in(key, jax.lax.axis_index(axis_name))
 
 
+def rollout_keys(key: jax.Array, axis_name: str | None):
+    """(key carried through a rollout, the state's next key). On one device the rollout carries
+    the state's key itself and ends with the state's next key; data parallel, the carried key is
+    made distinct per device and the state's next key is split off beforehand, so it stays
+    replicated (None: take the carried key at the end)."""
+    if axis_name is None:
+        return key, None
+    next_key, k_roll = jax.random.split(key)
+    return local_key(k_roll, axis_name), next_key
+
+
 def pmean(tree, axis_name: str | None):
     return tree if axis_name is None else jax.lax.pmean(tree, axis_name)
 

@@ -24,7 +24,7 @@ from jaxclass.ppo.config import PPOConfig
 from jaxclass.ppo.gae import gae
 from jaxclass.ppo.kl_coef import update_kl_coef
 from jaxclass.ppo.loss import Batch, ppo_loss
-from jaxclass.ppo.sharding import local_key, pmean, pmean_flat, psum
+from jaxclass.ppo.sharding import local_key, pmean, pmean_flat, psum, rollout_keys
 
 EPISODE_KEYS = ("episode_return", "episode_length", "classified_fraction", "num_misclassified")
 
@@ -151,15 +151,11 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                        final_value=final_value)
             return (env_state2, obs2, key), (out, episode)
 
-        if axis_name is None:
-            key0 = ts.key
-        else:  # the carried key differs per device; the state's key stays replicated
-            next_key, k_roll = jax.random.split(ts.key)
-            key0 = local_key(k_roll, axis_name)
+        key0, next_key = rollout_keys(ts.key, axis_name)
         (env_state, obs, key), (traj, episode) = jax.lax.scan(body, (ts.env_state, ts.obs, key0), None, length=t_len)
         adv, target = bootstrap_gae(traj, v_apply(ts.params, obs.features, obs.mask)[2], config)
         episode = psum(jax.tree_util.tree_map(jnp.sum, episode), axis_name)
-        return ts.replace(env_state=env_state, obs=obs, key=key if axis_name is None else next_key), traj, adv, \
+        return ts.replace(env_state=env_state, obs=obs, key=key if next_key is None else next_key), traj, adv, \
             target, episode
 
     def update(ts: TrainState):
