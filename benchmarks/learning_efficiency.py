@@ -37,19 +37,22 @@ RESULTS = Path(__file__).parent / "results" / "learning_efficiency"
 T_INDEX = 299  # step whose end is 75 s at dt = 0.25 s
 
 
-def evaluate_params(network: str, stacked_params, targets: list[int], episodes: int, seed: int) -> dict:
-    """{"mean"|"stochastic": {n: [% classified at 75 s per seed]}} and misclassified %, on fixed episodes."""
+def evaluate_params(network: str, stacked_params, targets: list[int], episodes: int, seed: int,
+                    network_config=None, env: EnvParams | None = None) -> dict:
+    """{"mean"|"stochastic": {n: [% classified at 75 s per seed]}} and misclassified %, on fixed
+    episodes of `env` (default EnvParams()) with n targets."""
     seeds = jax.tree_util.tree_leaves(stacked_params)[0].shape[0]
     out = {"mean": {}, "stochastic": {}, "misclassified_pct": {}}
     modes = ("mean",) if network == "single_target" else ("mean", "stochastic")
     for n in targets:
-        env = EnvParams(min_targets=n, max_targets=n)
+        cell = (env or EnvParams()).replace(min_targets=n, max_targets=n, randomize_beliefs=False)
         key = jax.random.fold_in(jax.random.PRNGKey(seed), n)
         for mode in modes:
             pct, mis = [], []
             for i in range(seeds):
                 p = jax.tree_util.tree_map(lambda x, i=i: x[i], stacked_params)
-                s = run_network_episodes(key, network, p, env, episodes, stochastic=(mode == "stochastic"))
+                s = run_network_episodes(key, network, p, cell, episodes, stochastic=(mode == "stochastic"),
+                                         network_config=network_config)
                 pct.append(100.0 * float(np.mean(np.asarray(s["classified_series"])[:, T_INDEX] / n)))
                 mis.append(100.0 * float(np.sum(s["num_misclassified"]) / np.sum(s["num_targets"])))
             out[mode][str(n)] = pct
@@ -71,7 +74,8 @@ def measure(config, name: str, eval_at: list[int], targets: list[int], episodes:
             todo.pop(0)
         t_eval = time.perf_counter()
         wall = t_eval - t0 - eval_s[0]
-        res = evaluate_params(config.network, ts.params, targets, episodes, eval_seed)
+        tc = train.as_train_config(config)
+        res = evaluate_params(tc.network, ts.params, targets, episodes, eval_seed, tc.network_config, tc.env)
         eval_s[0] += time.perf_counter() - t_eval
         points.append({"env_steps": total_steps, "stage": "distill" if phase_i < 0 else f"phase {phase_i + 1}",
                        "train_wall_s": round(wall, 1), **res})
@@ -159,14 +163,15 @@ def plot(results: list[dict], path: Path) -> None:
 def evaluate_run(args, ap) -> int:
     run = args.evaluate_run
     try:
-        network, params = load_policy(run / train.POLICY)
+        trained = load_policy(run / train.POLICY)
     except ArtifactError as err:
         ap.error(f"--evaluate-run: {err}")
-    config = train.PPOConfig.from_dict(json.loads((run / "config.json").read_text()))
+    config = train.TrainConfig.from_dict(json.loads((run / "config.json").read_text()))
     rows = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
     wall = sum(config.steps_per_update * config.num_seeds / r["steps_per_s"] for r in rows)
     targets = [int(x) for x in args.eval_targets.split(",") if x]
-    res = evaluate_params(network, params, targets, args.episodes, args.eval_seed)
+    res = evaluate_params(trained.network, trained.params, targets, args.episodes, args.eval_seed,
+                          trained.network_config, trained.env)
     info = describe()
     name = args.name or run.name
     result = {"name": name, "command": f"python -m jaxclass.train (run folder {run}), then --evaluate-run",

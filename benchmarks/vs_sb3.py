@@ -98,11 +98,13 @@ def run_sb3(args) -> dict:
 
 
 def run_jaxclass(args, network: str) -> dict:
-    from jaxclass import train
-    from jaxclass.ppo import Phase, PPOConfig
+    from jaxclass import nets, train
+    from jaxclass.ppo import Phase
 
-    config = PPOConfig(network=network, phases=(Phase(args.steps, args.targets, args.targets),), num_envs=args.num_envs,
-                       rollout_steps=args.rollout_steps, num_epochs=4, randomize_beliefs=False, updates_per_chunk=4)
+    net = nets.MLPConfig(max_targets=args.targets) if network == "mlp" else None  # flat: one target count
+    config = train.TrainConfig(network=network, network_config=net, phases=(Phase(args.steps, args.targets, args.targets),),
+                               num_envs=args.num_envs, rollout_steps=args.rollout_steps, num_epochs=4,
+                               randomize_beliefs=False, updates_per_chunk=4)
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
         train.run(config, Path(d), log=lambda *a, **k: None)

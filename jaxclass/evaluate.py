@@ -12,6 +12,12 @@ the mean of its Gaussian, and each training seed is evaluated on its own (mean a
 deviation across seeds; standard error across episodes). Metrics: % of targets classified at
 `--time-s` (75 s), % misclassified at the end, targets classified over time, unclassified
 targets observed simultaneously over time. Writes results.json, results.md and figures.
+
+The environment is the one the (first) trained policy was trained on, as its policy file records
+it (arena, classes, dynamics, drone model, pose library, ...), with the grid's target counts;
+with only rules or older files, the defaults and the paper's two dynamics. `--env FIELD=VALUE`
+changes any field (`--env pose_library=` for the synthetic model), `--dynamics` and `--drone`
+those two.
 """
 
 from __future__ import annotations
@@ -25,9 +31,13 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from jaxclass.policies.by_name import PolicySpecError, policies_by_name
+from jaxclass import settings
+from jaxclass.perception.reading import with_observation_model
+from jaxclass.policies.by_name import PolicySpecError, resolve_policies, training_env
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
+
+PAPER_DYNAMICS = "constant_velocity,social_forces"  # paper §VI-C/D: the training dynamics and an unseen one
 
 DEFAULT_TARGETS = "1,5,10,15,20,25,30,35,40"
 
@@ -60,14 +70,21 @@ def _ints(text: str) -> list[int]:
 
 
 def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str, episodes: int, seed: int,
-             time_s: float, log=print) -> dict:
+             time_s: float, log=print, env: EnvParams | None = None) -> dict:
+    """Every policy on the same episodes of every (dynamics, target count) cell of `env` (default
+    EnvParams()), with `drone`'s model."""
+    env = EnvParams() if env is None else env
     results = {"targets": targets, "dynamics": dynamics, "drone": drone, "episodes": episodes, "seed": seed,
                "time_s": time_s, "methods": {}}
+    changed = {k: v for k, v in env.changed_fields().items()
+               if k not in ("min_targets", "max_targets", "randomize_beliefs", "dynamics", "drone_model")}
+    if changed:
+        results["env"] = settings.to_dict(env.replace(min_targets=1, max_targets=1))
     cells = [(d, n) for d in dynamics for n in targets]
     t0 = time.perf_counter()
     for ci, (dyn, n) in enumerate(cells):
         try:
-            params = EnvParams(min_targets=n, max_targets=n, dynamics=dyn, drone_model=drone)
+            params = env.replace(min_targets=n, max_targets=n, dynamics=dyn, drone_model=drone, randomize_beliefs=False)
         except ValueError as err:
             raise UsageError(str(err))
         t_index = min(params.max_steps, int(round(time_s / params.dt))) - 1
@@ -90,17 +107,19 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
     return results
 
 
-GRID_KEYS = ("targets", "dynamics", "drone", "episodes", "seed", "time_s")
+GRID_KEYS = ("targets", "dynamics", "drone", "episodes", "seed", "time_s", "env")  # "env": absent = defaults
 
 
 def merge_results(parts: list[dict]) -> dict:
     """One result from evaluations of different methods on the same grid (same episodes: equal
-    targets, dynamics, drone, episodes, seed and time)."""
-    merged = {k: parts[0][k] for k in GRID_KEYS}
+    targets, dynamics, drone, environment, episodes, seed and time)."""
+    merged = {k: parts[0].get(k) for k in GRID_KEYS}
+    if merged["env"] is None:
+        merged.pop("env")
     merged["methods"] = {}
     for part in parts:
         for k in GRID_KEYS:
-            if part[k] != merged[k]:
+            if part.get(k) != parts[0].get(k):
                 raise UsageError(f"--merge: results differ in {k} ({part[k]!r} vs {merged[k]!r}): not the same episodes")
         for name, cells in part["methods"].items():
             if name in merged["methods"]:
@@ -155,7 +174,7 @@ def write_outputs(results: dict, out: Path) -> None:
         for ax, dyn in zip(axes[0], results["dynamics"]):
             for name, by_dyn in results["methods"].items():
                 y = np.asarray(by_dyn[dyn][str(n30)][key])
-                ax.plot(np.arange(1, len(y) + 1) * EnvParams().dt, y, label=name)
+                ax.plot(np.arange(1, len(y) + 1) * results.get("env", {}).get("dt", EnvParams().dt), y, label=name)
             ax.set_title(f"{dyn}, {n30} targets")
             ax.set_xlabel("time (s)")
             ax.set_ylabel(label)
@@ -170,8 +189,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--policy", default="random,handcrafted", help="built-in names or run folders, comma-separated")
     ap.add_argument("--targets", default=DEFAULT_TARGETS)
     ap.add_argument("--episodes", type=int, default=50)
-    ap.add_argument("--dynamics", default="constant_velocity,social_forces")
-    ap.add_argument("--drone", choices=("first_order", "mpc"), default="first_order")
+    ap.add_argument("--dynamics", help="comma-separated (default: the trained policy's dynamics; with none recorded, "
+                                       f"{PAPER_DYNAMICS})")
+    ap.add_argument("--drone", choices=("first_order", "mpc"), help="default: the trained policy's drone model")
+    ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE",
+                    help="set an EnvParams field of the evaluation environment, e.g. pose_library= (repeatable)")
+    ap.add_argument("--observation-model", choices=("synthetic", "cnn"),
+                    help="cnn: the CNN reads the camera's crops (paper §VII; ten digit classes unless --env "
+                         "num_classes=...; docs/perception.md); default: the trained policy's")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--time-s", type=float, default=75.0, help="time at which the classified share is read (s)")
     ap.add_argument("--out", type=Path, default=Path("eval"))
@@ -196,13 +221,31 @@ def main(argv: list[str] | None = None) -> int:
             raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
         if not 0 < args.time_s <= EnvParams().max_steps * EnvParams().dt:
             raise UsageError(f"--time-s must be in (0, {EnvParams().max_steps * EnvParams().dt:g}], got {args.time_s}")
-        policies = policies_by_name(args.policy)
-        if not policies:
+        named = resolve_policies(args.policy)
+        if not named:
             raise UsageError("--policy: give at least one policy")
         targets = _ints(args.targets)
-        dynamics = [d for d in args.dynamics.split(",") if d]
-        drone = "quadrotor" if args.drone == "mpc" else "first_order"
-        results = evaluate(policies, targets, dynamics, drone, args.episodes, args.seed, args.time_s)
+        trained_env = training_env(named, log=print)
+        env = trained_env or EnvParams()
+        try:
+            for text in args.env:
+                env = settings.assign(env, text, "--env")
+            if args.observation_model is not None:
+                given = any(t.startswith("num_classes=") for t in args.env)
+                env = with_observation_model(env, args.observation_model, env.num_classes if given else None)
+        except ValueError as err:
+            raise UsageError(str(err))
+        dynamics = [d for d in (args.dynamics or (env.dynamics if trained_env else PAPER_DYNAMICS)).split(",") if d]
+        drone = env.drone_model if args.drone is None else ("quadrotor" if args.drone == "mpc" else "first_order")
+        for p in named:
+            if p.fixed_targets is not None and targets != [p.fixed_targets]:
+                raise UsageError(f"--policy: {p.name} is a flat network that reads exactly {p.fixed_targets} target "
+                                 f"slots; evaluate it with --targets {p.fixed_targets}")
+        changed = {k: v for k, v in env.changed_fields().items() if k not in ("min_targets", "max_targets")}
+        print(f"environment: {'defaults' if not changed else ', '.join(f'{k}={v!r}' for k, v in changed.items())}"
+              f"{' (recorded by the trained policy)' if trained_env else ''}; dynamics {','.join(dynamics)}; {drone} drone")
+        results = evaluate({p.name: p.policies for p in named}, targets, dynamics, drone, args.episodes, args.seed,
+                           args.time_s, env=env)
     except (UsageError, PolicySpecError) as err:
         ap.error(str(err))
     write_outputs(results, args.out)

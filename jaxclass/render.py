@@ -2,7 +2,8 @@
 
 Arena, drone with its camera's field of view, targets coloured by belief (blue = class 0, red =
 class 1; black ring once classified, a cross if classified wrongly), the occluded ones drawn
-hollow, and time / classified count in the corner. Writes a GIF (Pillow through matplotlib), or
+hollow, and time / classified count above (`jaxclass.top_down`, also the Gymnasium wrappers'
+drawing). Writes a GIF (Pillow through matplotlib), or
 an MP4 when the name ends in .mp4 and ffmpeg is installed.
 """
 
@@ -14,16 +15,14 @@ import sys
 from pathlib import Path
 
 import jax
-import jax.numpy as jnp
 import numpy as np
 
-from jaxclass.policies.by_name import PolicySpecError, policies_by_name
+from jaxclass import settings
+from jaxclass.policies.by_name import PolicySpecError, resolve_policies, training_env
 from jaxclass.policies.sequential import as_stateful
-from jaxclass.sim import EnvParams, reset, transition
-from jaxclass.sim.camera import camera_centre
-from jaxclass.sim.classifier import draw_noise
-from jaxclass.sim.observation import observe
-from jaxclass.sim.occlusion import line_of_sight
+from jaxclass.sim import EnvParams, reset, step_no_reset
+from jaxclass.perception.reading import with_observation_model
+from jaxclass.top_down import draw_top_down
 
 
 class UsageError(ValueError):
@@ -42,8 +41,8 @@ def episode_states(policy, params: EnvParams, seed: int) -> list:
     def one(state, obs, memory, k):
         k_act, k_noise = jax.random.split(k)
         action, memory = act(k_act, obs, state, params, memory)
-        nxt, _, term, trunc, _ = transition(state, action, draw_noise(k_noise, params), params)
-        return nxt, observe(nxt, params), memory, term | trunc
+        obs, nxt, _, term, trunc, _ = step_no_reset(k_noise, state, action, params)
+        return nxt, obs, memory, term | trunc
 
     states = [jax.tree_util.tree_map(np.asarray, state)]
     for _ in range(params.max_steps):
@@ -64,36 +63,21 @@ def animate(states: list, params: EnvParams, out: Path, fps: int = 8, stride: in
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
-    from matplotlib.patches import Circle, Wedge
 
-    fig, ax = plt.subplots(figsize=(6, 6))
-    half_fov = np.degrees(np.arctan(0.5 * params.image_width / params.focal_px))
-    visible_fn = jax.jit(lambda s: line_of_sight(camera_centre(s.drone_pos, params), s.target_pos, s.active, params))
+    if params.observation_model == "cnn":  # the map and, beside it, what the CNN reads
+        from jaxclass.drone_view import VIEW_SLOTS, draw_drone_view
 
-    def draw(i):
-        s = states[i]
-        ax.clear()
-        ax.set_xlim(0, params.arena_size)
-        ax.set_ylim(0, params.arena_size)
-        ax.set_aspect("equal")
-        ax.set_xticks([])
-        ax.set_yticks([])
-        yaw = float(np.degrees(s.drone_yaw))
-        ax.add_patch(Wedge(tuple(s.drone_pos), 13.0, yaw - half_fov, yaw + half_fov, color="gold", alpha=0.3))
-        visible = np.asarray(visible_fn(jax.tree_util.tree_map(jnp.asarray, s)))
-        for j in np.flatnonzero(s.active):
-            p0 = float(s.belief[j, 0])
-            colour = (1.0 - p0, 0.2, p0)
-            ax.add_patch(Circle(tuple(s.target_pos[j]), params.target_radius * 1.5, fill=bool(visible[j]),
-                                color=colour, ec="black" if s.classified[j] else colour, lw=1.5))
-            h = s.target_heading[j]
-            tip = s.target_pos[j] + 1.8 * np.array([np.cos(h), np.sin(h)])
-            ax.plot([s.target_pos[j][0], tip[0]], [s.target_pos[j][1], tip[1]], color="black", lw=1)
-            if s.classified[j] and np.argmax(s.belief[j]) != s.target_class[j]:
-                ax.plot(*s.target_pos[j], marker="x", color="black", markersize=10)
-        ax.plot(*s.drone_pos, marker="o", color="black", markersize=7)
-        n = int(s.active.sum())
-        ax.set_title(f"t = {int(s.time_step) * params.dt:5.1f} s   classified {int((s.classified & s.active).sum())}/{n}")
+        fig = plt.figure(figsize=(10, 6))
+        grid = fig.add_gridspec(4, 4, width_ratios=(3, 3, 1, 1), left=0.03, right=0.98, wspace=0.3, hspace=0.5)
+        ax = fig.add_subplot(grid[:, :2])
+        views = [fig.add_subplot(grid[i // 2, 2 + i % 2]) for i in range(VIEW_SLOTS)]
+
+        def draw(i):
+            draw_top_down(ax, states[i], params)
+            draw_drone_view(views, states[i], params, jax.random.PRNGKey(i))
+    else:
+        fig, ax = plt.subplots(figsize=(6, 6))
+        draw = lambda i: draw_top_down(ax, states[i], params)
 
     anim = FuncAnimation(fig, draw, frames=len(states))
     if out.suffix == ".mp4":
@@ -110,8 +94,13 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m jaxclass.render", description=__doc__.split("\n\n")[0])
     ap.add_argument("--policy", default="handcrafted", help="a built-in or shipped name, or a run folder")
     ap.add_argument("--targets", type=int, default=10)
-    ap.add_argument("--dynamics", default="constant_velocity")
-    ap.add_argument("--drone", choices=("first_order", "mpc"), default="first_order")
+    ap.add_argument("--dynamics", help="default: the trained policy's (constant_velocity with none recorded)")
+    ap.add_argument("--drone", choices=("first_order", "mpc"), help="default: the trained policy's drone model")
+    ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE",
+                    help="set an EnvParams field of the episode's environment (repeatable)")
+    ap.add_argument("--observation-model", choices=("synthetic", "cnn"),
+                    help="cnn: the CNN reads the camera's crops (10 digit classes unless --env num_classes=...), "
+                         "drawn beside the map; default: the trained policy's")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--max-steps", type=int, default=400)
     ap.add_argument("--out", type=Path, default=Path("episode.gif"))
@@ -123,14 +112,23 @@ def main(argv: list[str] | None = None) -> int:
         for name, lo, hi in (("stride", 1, 1000), ("fps", 1, 120), ("dpi", 20, 600)):
             if not lo <= getattr(args, name) <= hi:
                 raise UsageError(f"--{name} must be in [{lo}, {hi}], got {getattr(args, name)}")
-        policies = policies_by_name(args.policy)
-        if len(policies) != 1:
+        named = resolve_policies(args.policy)
+        if len(named) != 1:
             raise UsageError("--policy: give exactly one policy")
-        policy = next(iter(policies.values()))[0]
+        policy = named[0].policies[0]
         try:
-            params = EnvParams(min_targets=args.targets, max_targets=args.targets, dynamics=args.dynamics,
-                               drone_model="quadrotor" if args.drone == "mpc" else "first_order",
-                               max_steps=args.max_steps)
+            params = training_env(named) or EnvParams()
+            for text in args.env:
+                params = settings.assign(params, text, "--env")
+            changes = {"min_targets": args.targets, "max_targets": args.targets, "max_steps": args.max_steps}
+            if args.dynamics is not None:
+                changes["dynamics"] = args.dynamics
+            if args.observation_model is not None:
+                given = any(t.startswith("num_classes=") for t in args.env)
+                params = with_observation_model(params, args.observation_model, params.num_classes if given else None)
+            if args.drone is not None:
+                changes["drone_model"] = "quadrotor" if args.drone == "mpc" else "first_order"
+            params = params.replace(**changes)
         except ValueError as err:
             raise UsageError(str(err))
         states = episode_states(policy, params, args.seed)

@@ -14,9 +14,7 @@ import jax.numpy as jnp
 
 from jaxclass import nets
 from jaxclass.policies.sequential import Sequential, as_stateful, network_on_target
-from jaxclass.sim import EnvParams, reset, transition
-from jaxclass.sim.classifier import draw_noise
-from jaxclass.sim.observation import observe
+from jaxclass.sim import EnvParams, reset, step_no_reset
 
 Policy = Callable  # (key, obs, state, params) -> action (3,), or a stateful one (jaxclass.policies.sequential)
 
@@ -37,14 +35,14 @@ def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes
     return _episodes(key, init, act, params, num_episodes, series)
 
 
-@functools.partial(jax.jit, static_argnames=("network", "params", "num_episodes", "stochastic"))
+@functools.partial(jax.jit, static_argnames=("network", "params", "num_episodes", "stochastic", "network_config"))
 def run_network_episodes(key: jax.Array, network: str, net_params, params: EnvParams, num_episodes: int,
-                         stochastic: bool = False) -> dict:
-    """`run_episodes(..., series=True)` of network `network` (default config) with parameters
+                         stochastic: bool = False, network_config=None) -> dict:
+    """`run_episodes(..., series=True)` of network `network` (its `network_config`, None: the default) with parameters
     `net_params` as a traced argument, so evaluating many parameter values (a learning curve,
     several seeds) compiles once. Acts with the mean of the Gaussian, or a sample of it with
     `stochastic`; a single-target network is run sequentially (as `jaxclass.evaluate` does)."""
-    _, apply = nets.make(network)
+    _, apply = nets.make(network, network_config)
     if network == "single_target":
         init, act = as_stateful(Sequential(network_on_target(apply, net_params)))
         if stochastic:
@@ -68,7 +66,7 @@ def _episodes(key, init, act, params: EnvParams, num_episodes: int, series: bool
             state, obs, done, stats, memory = carry
             k_act, k_noise = jax.random.split(k_step)
             action, memory = act(k_act, obs, state, params, memory)
-            nxt, r, term, trunc, info = transition(state, action, draw_noise(k_noise, params), params)
+            nxt_obs, nxt, r, term, trunc, info = step_no_reset(k_noise, state, action, params)
             keep = lambda old, new: jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), old, new)
             new_stats = {
                 "num_targets": info["num_targets"],
@@ -84,7 +82,8 @@ def _episodes(key, init, act, params: EnvParams, num_episodes: int, series: bool
             step_out = None
             if series:
                 step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]))
-            return (state, observe(state, params), done | term | trunc, stats, memory), step_out
+            # after the end the state is frozen and the policy's actions no longer count
+            return (state, nxt_obs, done | term | trunc, stats, memory), step_out
 
         stats0 = {
             "num_targets": jnp.sum(state.active).astype(jnp.int32),

@@ -1,9 +1,12 @@
 """Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|paper] [flags]`.
 
 With no arguments it runs the embedded `default` preset (a few minutes on a 2-core CPU, 1-3
-targets). Every `PPOConfig` field has a flag (`--num-envs 128`, `--phases 1000000:1:12,...`);
-`--config run.json` loads a config (preset < config file < flags); `--out DIR` picks the run
-folder; `--resume DIR` continues a run exactly where its last checkpoint left it.
+targets). Every `PPOConfig` field has a flag (`--num-envs 128`, `--phases 1000000:1:12,...`),
+every `EnvParams` field is set with `--env FIELD=VALUE` (`--env dynamics=social_forces`,
+`--env pose_library=lib.npz`, nested `--env social.v0=3`) and every network-config field with
+`--net FIELD=VALUE` (`--net num_heads=8`); `--config run.json` loads a config (preset < config
+file < flags); `--out DIR` picks the run folder; `--resume DIR` continues a run exactly where
+its last checkpoint left it. The whole config (`jaxclass.train_config.TrainConfig`) is saved.
 
 The run folder holds config.json, metrics.jsonl (one line per update), checkpoint.npz (written
 atomically after every chunk of updates and on Ctrl-C), policy.npz (final parameters; both are
@@ -27,7 +30,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from jaxclass import launch, nets
+from jaxclass import files, launch, nets, settings
 from jaxclass.policies import as_stateful, save_policy, teacher_policy
 from jax.sharding import PartitionSpec as P
 
@@ -36,6 +39,7 @@ from jaxclass.ppo.distill import DistillState, make_distiller
 from jaxclass.ppo.sharding import DATA, data_mesh, place, shard_stage, state_specs, to_host
 from jaxclass.ppo.trainer import TrainState, check_shards
 from jaxclass.sim import EnvParams, reset, step_batch
+from jaxclass.train_config import TrainConfig, as_train_config, assign_env, assign_net
 
 CHECKPOINT = "checkpoint.npz"
 POLICY = "policy.npz"
@@ -45,16 +49,9 @@ class NonFiniteLoss(RuntimeError):
     pass
 
 
-def check_network(config: PPOConfig) -> PPOConfig:
-    """`config`, or a ValueError naming the field if its network is not one of `jaxclass.nets`."""
-    if config.network not in nets.NETWORKS:
-        raise ValueError(f"PPOConfig.network must be one of {sorted(nets.NETWORKS)}, got {config.network!r}")
-    return config
-
-
 def env_params_for(config: PPOConfig, phase: Phase) -> EnvParams:
-    return EnvParams(min_targets=phase.min_targets, max_targets=phase.max_targets,
-                     randomize_beliefs=config.randomize_beliefs)
+    """The environment that `config` trains on in `phase` (`TrainConfig.env_for`)."""
+    return as_train_config(config).env_for(phase)
 
 
 def updates_in(config: PPOConfig, phase: Phase) -> int:
@@ -67,7 +64,7 @@ def build(config: PPOConfig, phase: Phase):
     starts a learner (or a new optimiser on `params`), `init(keys, params, opt_state, kl_coef,
     update, env_steps)` starts new episodes for a kept learner, `chunk(state) -> (state, metrics)`."""
     # the PPO phases do not depend on the distillation settings: one compilation with or without them
-    return _build(config.replace(teacher="", distill_steps=0), phase, step_batch, jax.device_count())
+    return _build(as_train_config(config).replace(teacher="", distill_steps=0), phase, step_batch, jax.device_count())
 
 
 def distill_phase(config: PPOConfig) -> Phase:
@@ -77,7 +74,7 @@ def distill_phase(config: PPOConfig) -> Phase:
 
 def build_distill(config: PPOConfig):
     """Jitted, seed-vmapped `(fresh, chunk)` of the distillation stage over all devices (cached)."""
-    return _build_distill(config, step_batch, jax.device_count())
+    return _build_distill(as_train_config(config), step_batch, jax.device_count())
 
 
 def _over_devices(num_devices: int, state_cls, fns: dict) -> dict:
@@ -93,8 +90,8 @@ def _over_devices(num_devices: int, state_cls, fns: dict) -> dict:
 
 
 @functools.lru_cache(maxsize=4)
-def _build_distill(config: PPOConfig, env_step_batch, num_devices: int):
-    net_init, apply = nets.make(config.network)
+def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
+    net_init, apply = nets.make(config.network, config.network_config)
     env_params = env_params_for(config, distill_phase(config))
     teacher_init, teacher_act = as_stateful(teacher_policy(config.teacher))
     d = make_distiller(config, env_params, reset, env_step_batch, apply, net_init, env_params.obs_dim,
@@ -106,10 +103,8 @@ def _build_distill(config: PPOConfig, env_step_batch, num_devices: int):
 
 
 @functools.lru_cache(maxsize=16)
-def _build(config: PPOConfig, phase: Phase, env_step_batch, num_devices: int):
-    # the flat mlp is tied to one observation size; the set networks are not
-    net_config = nets.MLPConfig(max_targets=phase.max_targets) if config.network == "mlp" else None
-    net_init, apply = nets.make(config.network, net_config)
+def _build(config: TrainConfig, phase: Phase, env_step_batch, num_devices: int):
+    net_init, apply = nets.make(config.network, config.network_config)
     env_params = env_params_for(config, phase)
     tr = make_trainer(config, env_params, reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch,
                       axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
@@ -177,7 +172,13 @@ def make_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m jaxclass.train", description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     ap.add_argument("--preset", choices=sorted(PRESETS), default="default")
-    ap.add_argument("--config", type=Path, help="JSON file of PPOConfig fields")
+    ap.add_argument("--config", type=Path, help="JSON file of TrainConfig fields (PPOConfig fields, \"env\": {EnvParams "
+                                                "fields}, \"network_config\": {network fields}); a config.json")
+    ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE",
+                    help="set an EnvParams field, e.g. dynamics=social_forces, pose_library=lib.npz, social.v0=3 "
+                         "(repeatable; target counts come from --phases)")
+    ap.add_argument("--net", action="append", default=[], metavar="FIELD=VALUE",
+                    help="set a field of the network's config, e.g. num_heads=8 (repeatable)")
     ap.add_argument("--out", type=Path, help="run folder (default runs/<preset>-<time>)")
     ap.add_argument("--resume", type=Path, help="continue the run in this folder")
     ap.add_argument("--stop-after", type=int, metavar="UPDATES",
@@ -209,23 +210,46 @@ def make_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def config_from_args(args, ap, check_teacher: bool = True) -> PPOConfig:
-    config = PRESETS[args.preset]
+def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
+    """preset < --config file < PPOConfig flags < --env / --net assignments."""
+    config = PRESETS[args.preset].to_dict()
     try:
         if args.config is not None:
             try:
                 data = json.loads(args.config.read_text())
             except (OSError, json.JSONDecodeError) as err:
                 ap.error(f"--config {args.config}: {err}")
-            config = PPOConfig.from_dict({**config.to_dict(), **data})
+            if not isinstance(data, dict):
+                ap.error(f"--config {args.config}: must hold a JSON object of TrainConfig fields")
+            config = _with_network_change(config, data)
         overrides = {f.name: getattr(args, f.name) for f in dataclasses.fields(PPOConfig)
                      if getattr(args, f.name) is not None}
-        config = check_network(config.replace(**overrides))
+        config = _with_network_change(config, overrides)
+        network = config.get("network", PPOConfig.network)
+        if network not in nets.NETWORKS:
+            raise ValueError(f"PPOConfig.network must be one of {sorted(nets.NETWORKS)}, got {network!r}")
+        env, net = EnvParams.from_dict(config.get("env", {})), nets.config_from_dict(network, config.get("network_config"))
+        for text in args.env:
+            env = assign_env(env, text)
+        for text in args.net:
+            net = assign_net(net, text)
+        config = TrainConfig.from_dict(dict(config, env=env.to_dict(), network_config=settings.to_dict(net)))
         if config.teacher and check_teacher:
             teacher_policy(config.teacher)  # a clear error now rather than after the first compile
         return config
     except (ValueError, TypeError) as err:
         ap.error(str(err))
+
+
+def _with_network_change(base: dict, changes: dict) -> dict:
+    """`base` updated by `changes`; a change of network drops the old network's config (unless
+    `changes` gives one) and `env` changes merge field by field."""
+    out = {**base, **changes}
+    if "network" in changes and changes["network"] != base.get("network") and "network_config" not in changes:
+        out.pop("network_config", None)
+    if isinstance(base.get("env"), dict) and isinstance(changes.get("env"), dict):
+        out["env"] = {**base["env"], **changes["env"]}
+    return out
 
 
 # --- the run ----------------------------------------------------------------------------------
@@ -267,7 +291,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
     Uses every device `jax.devices()` lists (all processes' after `jax.distributed.initialize`):
     the environments are split over them (`jaxclass.ppo.sharding`). With several processes every
     process calls `run` with the same arguments; only process 0 logs and writes the run folder."""
-    check_network(config)
+    config = as_train_config(config)
     main_process = jax.process_index() == 0
     if not main_process:
         log = lambda *a, **k: None
@@ -275,7 +299,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
     mesh = data_mesh() if num_devices > 1 else None
     if main_process:
         out.mkdir(parents=True, exist_ok=True)
-        (out / "config.json").write_text(json.dumps(config.to_dict(), indent=2))
+        files.write_text(out / "config.json", json.dumps(config.to_dict(), indent=2))
     metrics_path = out / "metrics.jsonl"
     phase_i, update_in_phase, total_updates, total_steps = (-1 if config.distill_steps else 0), 0, 0, 0
     ts = None
@@ -301,6 +325,10 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
         f"in {len(config.phases)} phase(s){f' after distilling {config.teacher!r}' if config.distill_steps else ''}, "
         f"{config.steps_per_update:,} steps/update; "
         f"JAX {jax.__version__} on {jax.default_backend()} ({num_devices} device(s){procs}); run folder {out}")
+    changed = {k: v for k, v in config.env.changed_fields().items() if k not in ("min_targets", "max_targets",
+                                                                               "randomize_beliefs")}
+    if changed:
+        log("environment: " + ", ".join(f"{k}={v!r}" for k, v in changed.items()))
 
     def save(ts, phase_i, update_in_phase):
         host = to_host(ts) if num_devices > 1 else ts  # collective with several processes: all call it
@@ -372,7 +400,8 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
     params = to_host(ts.params)
     if not main_process:
         return {}
-    save_policy(out / POLICY, config.network, EnvParams().obs_dim, params)
+    save_policy(out / POLICY, config.network, config.env.obs_dim, params, config.network_config,
+                config.env.replace(randomize_beliefs=False))
     rows = [json.loads(line) for line in metrics_path.read_text().splitlines()]
     plot_learning_curve(rows, out / "learning_curve.png", config)
     summary = summarise(rows)
@@ -458,7 +487,7 @@ def main(argv: list[str] | None = None) -> int:
         if not (args.resume / "config.json").exists():
             ap.error(f"--resume {args.resume}: no config.json there (not a run folder)")
         try:
-            config = check_network(PPOConfig.from_dict(json.loads((args.resume / "config.json").read_text())))
+            config = TrainConfig.from_dict(json.loads((args.resume / "config.json").read_text()))
         except (ValueError, TypeError, json.JSONDecodeError) as err:
             ap.error(f"--resume {args.resume}: {err}")
         out, resume = args.resume, True

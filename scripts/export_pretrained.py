@@ -33,7 +33,8 @@ def main(argv=None) -> int:
     saved, configs, curves = [], [], []
     for run in args.run:
         try:
-            network, params = load_policy(run / "policy.npz")
+            trained = load_policy(run / "policy.npz")
+            network, params = trained.network, trained.params
         except ArtifactError as err:
             ap.error(f"{run}: {err} (has the run finished?)")
         saved.append({"network": network, "params": params, "obs_dim": files.read_meta(run / "policy.npz")["obs_dim"]})

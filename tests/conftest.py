@@ -54,6 +54,7 @@ def make_state(params: EnvParams, drone_pos=(25.0, 25.0), drone_yaw=0.0, targets
         target_heading=jnp.asarray(heading),
         target_static=jnp.asarray(static),
         target_class=jnp.asarray(cls),
+        target_image=jnp.zeros(m, jnp.int32),
         target_goal=jnp.asarray(pos),
         target_desired_speed=jnp.asarray(np.linalg.norm(vel, axis=-1) * ~static, jnp.float32),
         active=jnp.asarray(active),

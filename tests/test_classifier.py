@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from jaxclass.sim import EnvParams
-from jaxclass.sim.classifier import ClassifierNoise, classify, evidence, project_trapezoids
+from jaxclass.sim.classifier import classify, evidence, project_trapezoids
 
 P = EnvParams(max_targets=3)
 DRONE = jnp.array([20.0, 25.0])
@@ -20,7 +20,7 @@ def _classify(params, targets, yaw=0.0, u=None, cls=None):
     for i, (x, y, h) in enumerate(targets):
         pos[i], heading[i], active[i] = (x, y), h, True
     cls = np.zeros(m, np.int32) if cls is None else np.asarray(cls, np.int32)
-    noise = ClassifierNoise(u=jnp.full((m,), 0.5) if u is None else jnp.asarray(u, jnp.float32))
+    noise = jnp.full((m,), 0.5) if u is None else jnp.asarray(u, jnp.float32)
     probs, det = classify(DRONE, jnp.asarray(yaw), jnp.asarray(pos), jnp.asarray(heading), jnp.asarray(cls),
                           jnp.asarray(active), noise, params)
     return np.asarray(probs), np.asarray(det)

@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 
 from conftest import make_state
-from jaxclass.sim import EnvParams, conflate, normalized_entropy, reset, step, transition
-from jaxclass.sim.classifier import ClassifierNoise
+from jaxclass.sim import EnvParams, StepNoise, conflate, draw_noise, normalized_entropy, observe, reset, step, transition
 
 P = EnvParams()
 jstep = jax.jit(step)
@@ -102,8 +101,6 @@ def test_truncation_auto_resets():
     np.testing.assert_allclose(float(info["episode_return"]), -7.0 + float(r), rtol=1e-6)
     assert not bool(jnp.any(s2.classified))
     # final_obs is the observation of the reached (truncated) state, not of the fresh one
-    from jaxclass.sim.classifier import draw_noise
-    from jaxclass.sim.observation import observe
     k_noise, _ = jax.random.split(jax.random.PRNGKey(2))
     reached = jtransition(s, jnp.zeros(3), draw_noise(k_noise, P), P)[0]
     np.testing.assert_allclose(info["final_obs"].features, observe(reached, P).features, atol=1e-5)
@@ -121,7 +118,7 @@ def _one_target_state(belief0, params=P):
 def test_reward_eq5_by_hand_and_termination():
     s = _one_target_state([0.06, 0.94])
     action = jnp.array([0.5, -0.25, 0.1])
-    noise = ClassifierNoise(u=jnp.full((P.max_targets,), 0.9))
+    noise = StepNoise(wrong_u=jnp.full((P.max_targets,), 0.9))
     s2, r, term, trunc, info = jtransition(s, action, noise, P)
     assert bool(term) and not bool(trunc)
     assert bool(s2.classified[0]) and int(info["num_classified"]) == 1 and int(info["num_misclassified"]) == 0
@@ -145,7 +142,7 @@ def test_classified_beliefs_are_frozen():
     b[0] = [0.02, 0.98]
     s = make_state(P, targets=[{"pos": (29.0, 25.0), "heading": np.pi}, {"pos": (40.0, 40.0)}], belief=b,
                    classified=np.arange(P.max_targets) == 0)
-    s2, r, term, _, info = jtransition(s, jnp.zeros(3), ClassifierNoise(u=jnp.full((P.max_targets,), 0.9)), P)
+    s2, r, term, _, info = jtransition(s, jnp.zeros(3), StepNoise(wrong_u=jnp.full((P.max_targets,), 0.9)), P)
     np.testing.assert_array_equal(s2.belief[0], s.belief[0])
     assert not bool(term) and int(info["num_misclassified"]) == 1  # true class 0, belief says 1
 
@@ -153,7 +150,7 @@ def test_classified_beliefs_are_frozen():
 @pytest.mark.parametrize("bad", [jnp.nan, jnp.inf, -jnp.inf])
 def test_non_finite_action_means_stay(bad):
     s = _one_target_state([0.5, 0.5])
-    s2, r, *_ = jtransition(s, jnp.array([bad, 0.3, bad]), ClassifierNoise(u=jnp.full((P.max_targets,), 0.9)), P)
+    s2, r, *_ = jtransition(s, jnp.array([bad, 0.3, bad]), StepNoise(wrong_u=jnp.full((P.max_targets,), 0.9)), P)
     assert np.isfinite(float(r))
     np.testing.assert_allclose(s2.drone_pos, [20.0, 25.0 + 0.3 * P.v_max * P.dt], atol=1e-6)
     assert float(s2.drone_yaw) == 0.0
@@ -161,7 +158,7 @@ def test_non_finite_action_means_stay(bad):
 
 def test_drone_clipped_to_arena():
     s = make_state(P, drone_pos=(49.9, 0.1), drone_yaw=0.0, targets=[{"pos": (10.0, 10.0)}])
-    s2, *_ = jtransition(s, jnp.array([1.0, -1.0, 0.0]), ClassifierNoise(u=jnp.ones(P.max_targets)), P)
+    s2, *_ = jtransition(s, jnp.array([1.0, -1.0, 0.0]), StepNoise(wrong_u=jnp.ones(P.max_targets)), P)
     np.testing.assert_allclose(s2.drone_pos, [50.0, 0.0], atol=1e-6)
 
 
@@ -191,7 +188,6 @@ def test_padding_does_not_change_what_active_targets_see():
 def test_observation_features_by_hand():
     s = make_state(P, drone_pos=(20.0, 25.0), drone_yaw=np.pi / 2,
                    targets=[{"pos": (20.0, 30.0), "vel": (1.0, 0.0)}])
-    from jaxclass.sim.observation import observe
     o = observe(s, P)
     f = np.asarray(o.features[0])
     from jaxclass import features as col  # the named columns the networks read

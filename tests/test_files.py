@@ -61,7 +61,8 @@ def test_mismatched_and_broken_files_give_one_line(tmp_path):
 def test_policy_round_trip_and_shape_check(tmp_path):
     params = _params()
     save_policy(tmp_path / "policy.npz", "deepsets", 9, params)
-    network, loaded = load_policy(tmp_path / "policy.npz")
+    trained = load_policy(tmp_path / "policy.npz")
+    network, loaded = trained.network, trained.params
     assert network == "deepsets"
     jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
     save_policy(tmp_path / "other.npz", "lstm", 9, params)

@@ -6,9 +6,7 @@ import numpy as np
 import pytest
 
 from benchmarks import numpy_env
-from jaxclass.sim import EnvParams, reset, step, transition
-from jaxclass.sim.classifier import ClassifierNoise
-from jaxclass.sim.observation import observe
+from jaxclass.sim import EnvParams, StepNoise, observe, reset, step, transition
 
 
 def _mid_episode_states(params, n, steps, seed):
@@ -41,7 +39,7 @@ def test_transition_matches_jax(params):
     action[::17, 0] = np.nan
     u = rng.random((n, params.max_targets)).astype(np.float32)
     s_j, r_j, term_j, trunc_j, info_j = jax.jit(jax.vmap(transition, in_axes=(0, 0, 0, None)))(
-        s, jnp.asarray(action), ClassifierNoise(u=jnp.asarray(u)), params)
+        s, jnp.asarray(action), StepNoise(wrong_u=jnp.asarray(u)), params)
     state_np = {k: np.asarray(v) for k, v in s.items()}
     s_n, r_n, term_n, trunc_n, info_n = numpy_env.transition(state_np, action, u, params)
     for k in ("drone_pos", "drone_yaw", "drone_vel", "target_pos", "target_vel", "belief", "measurement"):

@@ -7,8 +7,7 @@ from conftest import make_state
 from jaxclass.demo import main as demo_main
 from jaxclass.policies import fly_to_viewpoint, handcrafted, make_handcrafted, random_policy
 from jaxclass.rollout import run_episodes
-from jaxclass.sim import EnvParams, step
-from jaxclass.sim.observation import observe
+from jaxclass.sim import EnvParams, observe, step
 
 P = EnvParams(max_targets=4, max_steps=120)
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from jaxclass.sim import EnvParams, reset, step
-from jaxclass.sim.classifier import ClassifierNoise, classify
+from jaxclass.sim.classifier import classify
 from jaxclass.sim.pose_library import relative_pose
 from scripts.build_pose_library import build_library
 
@@ -40,7 +40,7 @@ def test_readings_match_synthetic_model_at_grid_poses(library):
         pos, heading = _target_at(i, j, k)
         cls = jnp.array([rng.integers(2)], jnp.int32)
         args = (drone, jnp.asarray(0.0), jnp.asarray(pos)[None], jnp.asarray([heading]), cls, jnp.ones(1, bool),
-                ClassifierNoise(u=jnp.ones(1)))
+                jnp.ones(1))
         p_syn, det_syn = classify(*args, synth)
         p_lib, det_lib = classify(*args, lib)
         np.testing.assert_allclose(p_lib, p_syn, atol=1e-4)
@@ -56,7 +56,7 @@ def test_occlusion_still_applies(library):
     p = EnvParams(max_targets=2, error_rate=0.0, pose_library=library)
     pos = jnp.array([[23.0, 20.0], [24.2, 20.0]])  # the second right behind the first
     probs, det = classify(jnp.array([20.0, 20.0]), jnp.asarray(0.0), pos, jnp.array([np.pi, np.pi]),
-                          jnp.array([0, 0]), jnp.ones(2, bool), ClassifierNoise(u=jnp.ones(2)), p)
+                          jnp.array([0, 0]), jnp.ones(2, bool), jnp.ones(2), p)
     assert bool(det[0]) and not bool(det[1])
     np.testing.assert_allclose(probs[1], 0.5)
 

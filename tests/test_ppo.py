@@ -7,7 +7,7 @@ import pytest
 
 import toy_env
 from jaxclass import nets
-from jaxclass.ppo import Batch, Phase, PPOConfig, gae, make_trainer, ppo_loss, update_kl_coef
+from jaxclass.ppo import Batch, PPOConfig, gae, make_trainer, ppo_loss, update_kl_coef
 
 
 def _gae_python(r, v, nv, term, trunc, gamma, lam):
@@ -96,7 +96,7 @@ def _train(env_reset, env_step, config, chunks, env_params=None, net="single_tar
 
 
 def test_learns_toy_env():
-    config = PPOConfig(phases=(Phase(1, 1, 1),), num_envs=32, rollout_steps=32, minibatch_size=256, num_epochs=4,
+    config = PPOConfig(num_envs=32, rollout_steps=32, minibatch_size=256, num_epochs=4,
                        learning_rate=1e-3, max_grad_norm=1.0, updates_per_chunk=10, randomize_beliefs=False)
     _, m = _train(toy_env.reset, toy_env.step, config, 4)
     ret = m["episode_return"]

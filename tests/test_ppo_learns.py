@@ -10,14 +10,14 @@ import pytest
 
 from jaxclass import nets
 from jaxclass.policies import random_policy
-from jaxclass.ppo import Phase, PPOConfig, make_trainer
+from jaxclass.ppo import PPOConfig, make_trainer
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams, reset, step_batch
 
 
 @pytest.mark.slow
 def test_attention_policy_beats_random_after_a_short_run():
-    config = PPOConfig(phases=(Phase(1, 1, 1),), num_envs=64, rollout_steps=64, num_epochs=4, updates_per_chunk=25)
+    config = PPOConfig(num_envs=64, rollout_steps=64, num_epochs=4, updates_per_chunk=25)
     init, apply = nets.make("attention")
     tr = make_trainer(config, EnvParams(min_targets=1, max_targets=1, randomize_beliefs=True), reset, apply, init, 9,
                       step_batch=step_batch)

@@ -60,7 +60,7 @@ def _train(args, devices=1, timeout=400):
 def _params(run: Path):
     from jaxclass.policies import load_policy  # the loader users call
 
-    return load_policy(run / "policy.npz")[1]
+    return load_policy(run / "policy.npz").params
 
 
 def test_two_local_processes_equal_one_process_with_two_devices_and_resume(tmp_path):

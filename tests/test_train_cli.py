@@ -96,6 +96,6 @@ def test_seeds_run_as_one_program(tmp_path):
     rows = [json.loads(x) for x in (tmp_path / "metrics.jsonl").read_text().splitlines()]
     assert len(rows[0]["loss_per_seed"]) == 2 and rows[0]["loss_per_seed"][0] != rows[0]["loss_per_seed"][1]
     from jaxclass.policies import load_policy
-    network, params = load_policy(tmp_path / "policy.npz")
+    params = load_policy(tmp_path / "policy.npz").params
     w = np.asarray(jax.tree_util.tree_leaves(params)[0])
     assert w.shape[0] == 2 and not np.allclose(w[0], w[1])

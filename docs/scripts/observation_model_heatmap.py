@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from jaxclass.sim import EnvParams  # noqa: E402
-from jaxclass.sim.classifier import ClassifierNoise, classify  # noqa: E402
+from jaxclass.sim.classifier import classify  # noqa: E402
 
 
 def true_class_probability(params: EnvParams, xs: np.ndarray, ys: np.ndarray, turn: float) -> np.ndarray:
@@ -31,7 +31,7 @@ def true_class_probability(params: EnvParams, xs: np.ndarray, ys: np.ndarray, tu
     def one(x, y):
         heading = jnp.pi + turn  # pi: facing back along -x, towards the drone
         probs, _ = classify(jnp.zeros(2), jnp.asarray(0.0), jnp.stack([x, y])[None], heading[None] * jnp.ones(1),
-                            jnp.zeros(1, jnp.int32), jnp.ones(1, bool), ClassifierNoise(u=jnp.ones(1)), p)
+                            jnp.zeros(1, jnp.int32), jnp.ones(1, bool), jnp.ones(1), p)
         return probs[0, 0]
 
     gx, gy = jnp.meshgrid(jnp.asarray(xs), jnp.asarray(ys))

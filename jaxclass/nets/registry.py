@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from jaxclass import settings
+
 from jaxclass.nets.attention_policy import AttentionConfig, make_attention
 from jaxclass.nets.deepsets_policy import DeepSetsConfig, make_deepsets
 from jaxclass.nets.lstm_policy import LSTMConfig, make_lstm
@@ -19,6 +21,13 @@ NETWORKS = {
 
 def default_config(name: str):
     return _lookup(name)[0]()
+
+
+def config_from_dict(name: str, data):
+    """Network `name`'s config from a saved dict (`jaxclass.settings.to_dict`); None or {} is the
+    default. Unknown fields or bad values raise a ValueError naming them."""
+    config_cls = _lookup(name)[0]
+    return config_cls() if data is None else settings.from_dict(config_cls, data, f"network_config of {name!r}")
 
 
 def make(name: str, config=None):

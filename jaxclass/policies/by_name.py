@@ -5,13 +5,15 @@ Shared by `jaxclass.evaluate` and `jaxclass.render`."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from jaxclass import pretrained
 from jaxclass.files import ArtifactError
 from jaxclass.policies.handcrafted import handcrafted, random_policy
-from jaxclass.policies.networks import load_policy, network_policies, teacher_policy
+from jaxclass.policies.networks import load_policy, load_shipped, teacher_policy
 from jaxclass.policies.planner import planner
+from jaxclass.sim import EnvParams
 
 POLICY_FILE = "policy.npz"  # in a run folder of python -m jaxclass.train
 BUILTIN = {"random": random_policy, "handcrafted": handcrafted, "planner": planner}
@@ -22,28 +24,63 @@ class PolicySpecError(ValueError):
     """A `--policy` name that is none of the above, or a run folder whose policy cannot be loaded."""
 
 
-def policies_by_name(spec: str) -> dict:
-    """Comma-separated names -> {name: list of policies} (one per training seed; built-ins have one)."""
-    out = {}
+@dataclasses.dataclass
+class NamedPolicy:
+    """What one `--policy` name resolves to: one policy per training seed, the environment it was
+    trained on (None for the rules and for shipped files that do not record one), and the
+    observation size a flat network is tied to (None: any target count)."""
+
+    name: str
+    policies: list
+    env: EnvParams | None = None
+    fixed_targets: int | None = None
+
+
+def resolve_policies(spec: str) -> list[NamedPolicy]:
+    """Comma-separated names -> one `NamedPolicy` each, in order."""
+    out = []
     for name in [s for s in spec.split(",") if s]:
         if name in BUILTIN:
-            out[name] = [BUILTIN[name]]
+            out.append(NamedPolicy(name, [BUILTIN[name]]))
             continue
         if name == NEAREST:
-            out[name] = [teacher_policy("single_target")]
+            out.append(NamedPolicy(name, [teacher_policy("single_target")]))
             continue
         if name in pretrained.available():
-            network, params, _ = pretrained.load(name)
-            out[name] = network_policies(network, params)
-            continue
-        if not Path(name).is_dir():
+            try:
+                trained = load_shipped(name)
+            except ArtifactError as err:
+                raise PolicySpecError(f"--policy: {err}")
+        elif not Path(name).is_dir():
             raise PolicySpecError(f"--policy: {name!r} is neither a built-in ({', '.join(BUILTIN)}), a shipped policy "
                                   f"({', '.join(pretrained.available()) or 'none'}) nor a run folder")
-        try:
-            network, params = load_policy(Path(name) / POLICY_FILE)
-        except ArtifactError as err:
-            raise PolicySpecError(f"--policy: {err} (a run folder has policy.npz once its training ended)")
-        if network == "mlp":
-            raise PolicySpecError(f"--policy: {name!r} is a flat mlp policy, tied to its training target count")
-        out[Path(name).name] = network_policies(network, params)
+        else:
+            try:
+                trained = load_policy(Path(name) / POLICY_FILE)
+            except ArtifactError as err:
+                raise PolicySpecError(f"--policy: {err} (a run folder has policy.npz once its training ended)")
+            name = Path(name).name
+        out.append(NamedPolicy(name, trained.policies(), trained.env,
+                               getattr(trained.network_config, "max_targets", None)))
     return out
+
+
+def policies_by_name(spec: str) -> dict:
+    """Comma-separated names -> {name: list of policies} (one per training seed; built-ins have one)."""
+    return {p.name: p.policies for p in resolve_policies(spec)}
+
+
+def training_env(named: list[NamedPolicy], log=None) -> EnvParams | None:
+    """The environment the trained policies among `named` were trained on (target counts and
+    belief randomisation aside): that of the first one that records it, None if none does.
+    `log` is told when others were trained on a different one."""
+    envs = [(p.name, p.env) for p in named if p.env is not None]
+    if not envs:
+        return None
+    strip = lambda e: e.replace(min_targets=1, max_targets=1, randomize_beliefs=False)
+    name, env = envs[0]
+    others = [n for n, e in envs[1:] if strip(e) != strip(env)]
+    if others and log is not None:
+        log(f"note: {', '.join(others)} trained on another environment than {name}; using {name}'s "
+            f"(override with --env FIELD=VALUE)")
+    return env.replace(randomize_beliefs=False)

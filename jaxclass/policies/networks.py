@@ -3,20 +3,39 @@ the data-only policy file of a run folder (`policy.npz`)."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import jax
 import jax.numpy as jnp
 import numpy as np
 
 from jaxclass import files, nets, pretrained
+from jaxclass.settings import to_dict
+from jaxclass.sim import EnvParams
 from jaxclass.policies.handcrafted import handcrafted
 from jaxclass.policies.sequential import Sequential, mean_action, network_on_target
 
 
-def network_policies(network: str, stacked_params) -> list:
+@dataclasses.dataclass
+class TrainedPolicy:
+    """A trained network as saved: its name and config, parameters stacked over training seeds,
+    and the environment it was trained on (None where the file predates that record)."""
+
+    network: str
+    network_config: object
+    params: dict
+    env: EnvParams | None = None
+
+    def policies(self) -> list:
+        """One policy per training seed (`network_policies`)."""
+        return network_policies(self.network, self.params, self.network_config)
+
+
+def network_policies(network: str, stacked_params, network_config=None) -> list:
     """One policy per training seed (leading axis of every leaf), acting with the mean of its
     Gaussian. A single-target network is run with the sequential extension (paper §VI-A); the
     others see all targets."""
-    _, apply = nets.make(network)
+    _, apply = nets.make(network, network_config)
     seeds = jax.tree_util.tree_leaves(stacked_params)[0].shape[0]
     per_seed = [jax.tree_util.tree_map(lambda x, i=i: jnp.asarray(x[i]), stacked_params) for i in range(seeds)]
     if network == "single_target":
@@ -46,25 +65,52 @@ def teacher_policy(name: str):
     if name not in pretrained.available():
         raise ValueError(f"PPOConfig.teacher must be 'handcrafted' or a shipped policy "
                          f"({', '.join(pretrained.available())}), got {name!r}")
-    network, params, _ = pretrained.load(name)
-    _, apply = nets.make(network)
-    return _network_policy(apply, jax.tree_util.tree_map(lambda x: jnp.asarray(x[0]), params))
+    trained = load_shipped(name)
+    _, apply = nets.make(trained.network, trained.network_config)
+    return _network_policy(apply, jax.tree_util.tree_map(lambda x: jnp.asarray(x[0]), trained.params))
 
 
-def save_policy(path, network: str, obs_dim: int, stacked_params) -> None:
-    """Write a run's final parameters (leading axis = training seed) as a data-only `.npz`."""
-    files.save_tree(path, jax.tree_util.tree_map(np.asarray, stacked_params), {"network": network, "obs_dim": obs_dim})
+def save_policy(path, network: str, obs_dim: int, stacked_params, network_config=None, env: EnvParams | None = None) -> None:
+    """Write a run's final parameters (leading axis = training seed) as a data-only `.npz`, with
+    the network's config and the training environment in its header (`load_policy` rebuilds both)."""
+    meta = {"network": network, "obs_dim": obs_dim,
+            "network_config": to_dict(network_config or nets.default_config(network))}
+    if env is not None:
+        meta["env"] = env.to_dict()
+    files.save_tree(path, jax.tree_util.tree_map(np.asarray, stacked_params), meta)
 
 
-def load_policy(path) -> tuple[str, dict]:
-    """(network, parameters stacked over seeds) of a `save_policy` file, checked against the
-    network's parameter tree; raises `jaxclass.files.ArtifactError` with one line otherwise."""
+def rebuild(meta: dict, where) -> tuple[object, EnvParams | None]:
+    """(network config, training environment or None) recorded in a policy's metadata; a one-line
+    `ArtifactError` naming `where` if they are not valid settings."""
+    try:
+        network_config = nets.config_from_dict(meta["network"], meta.get("network_config"))
+        env = None if meta.get("env") is None else EnvParams.from_dict(meta["env"])
+    except (ValueError, TypeError) as err:
+        raise files.ArtifactError(f"{where}: its recorded settings are not valid: {err}") from None
+    return network_config, env
+
+
+def load_policy(path) -> TrainedPolicy:
+    """The `TrainedPolicy` of a `save_policy` file, its parameters checked against the network
+    built from the recorded config; raises `jaxclass.files.ArtifactError` with one line otherwise."""
     meta = files.read_meta(path)
     meta = meta if isinstance(meta, dict) else {}
     network, obs_dim = meta.get("network"), meta.get("obs_dim")
     if network not in nets.NETWORKS or isinstance(obs_dim, bool) or not isinstance(obs_dim, int) or obs_dim < 1:
         raise files.ArtifactError(f"{path}: names no known network and observation size "
                                   f"(network {network!r}, obs_dim {obs_dim!r})")
-    init, _ = nets.make(network)
+    network_config, env = rebuild(meta, path)
+    init, _ = nets.make(network, network_config)
     params, _ = files.load_tree(path, init(jax.random.PRNGKey(0), obs_dim), leading_axis=True)
-    return network, jax.tree_util.tree_map(jnp.asarray, params)
+    return TrainedPolicy(network, network_config, jax.tree_util.tree_map(jnp.asarray, params), env)
+
+
+def load_shipped(name: str) -> TrainedPolicy:
+    """A shipped policy (`jaxclass.pretrained`) as a `TrainedPolicy`: network config and
+    environment from its recorded training config (defaults where it records none)."""
+    network, params, meta = pretrained.load(name)
+    config = meta.get("config", {}) if isinstance(meta.get("config"), dict) else {}
+    network_config, env = rebuild({"network": network, "network_config": config.get("network_config"),
+                                   "env": config.get("env")}, f"shipped policy {name!r}")
+    return TrainedPolicy(network, network_config, params, None if env is None else env.replace(randomize_beliefs=False))

@@ -19,8 +19,7 @@ import jax
 import jax.numpy as jnp
 
 from jaxclass.policies.handcrafted import fly_to_viewpoint
-from jaxclass.sim import transition
-from jaxclass.sim.classifier import draw_noise
+from jaxclass.sim import draw_noise, transition
 from jaxclass.validate import check_int
 
 

@@ -56,7 +56,7 @@ class PPOConfig:
 
     def __post_init__(self):
         # the learner knows no network: the name is checked where networks are built
-        # (jaxclass.train.check_network, jaxclass.nets.make)
+        # (jaxclass.train_config.TrainConfig, jaxclass.nets.make)
         if not isinstance(self.network, str) or not self.network:
             raise ValueError(f"PPOConfig.network must be a network name, got {self.network!r}")
         if not isinstance(self.phases, tuple) or not self.phases or not all(isinstance(p, Phase) for p in self.phases):

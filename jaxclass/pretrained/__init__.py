@@ -42,7 +42,8 @@ def load(name: str, directory: Path = HERE) -> tuple[str, dict, dict]:
         raise FileNotFoundError(f"no shipped policy {name!r} in {directory}; available: {available()}")
     try:
         meta = json.loads(meta_path.read_text())
-        init, _ = nets.make(meta["network"])
+        config = meta.get("config") if isinstance(meta.get("config"), dict) else {}
+        init, _ = nets.make(meta["network"], nets.config_from_dict(meta["network"], config.get("network_config")))
         with np.load(npz, allow_pickle=False) as data:
             arrays = dict(data)
     except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as err:

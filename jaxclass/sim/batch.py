@@ -13,8 +13,7 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
-from jaxclass.sim.classifier import draw_noise
-from jaxclass.sim.env import transition
+from jaxclass.sim.env import draw_noise, transition
 from jaxclass.sim.observation import observe
 from jaxclass.sim.params import EnvParams
 from jaxclass.sim.randomize import reset_state

@@ -25,15 +25,6 @@ from jaxclass.sim.pose_library import classify_library
 
 
 @chex.dataclass
-class ClassifierNoise:
-    """Per-target random draws of one step: a reading is wrong if `u < error_rate`; `goal_u`
-    places new walker goals (None with constant-velocity dynamics)."""
-
-    u: chex.Array  # (M,) float in [0, 1)
-    goal_u: chex.Array | None = None  # (M, 2) float in [0, 1)
-
-
-@chex.dataclass
 class Trapezoid:
     """Projected front plate of every target and the geometric tests on it."""
 
@@ -42,15 +33,6 @@ class Trapezoid:
     fits: chex.Array  # (M,) bool, all four corners in front of the camera and inside the image
     in_view: chex.Array  # (M,) bool, the centre is in front of the camera and inside the image
     facing: chex.Array  # (M,) bool, the camera is on the side the class marks face
-
-
-def draw_noise(key: jax.Array, params: EnvParams) -> ClassifierNoise:
-    """One uniform per slot. With JAX's partitionable threefry (the default), element i of a
-    1-D draw does not depend on the length, so padding changes no active target's draw."""
-    u = jax.random.uniform(key, (params.max_targets,))
-    if not params.has_goals:
-        return ClassifierNoise(u=u)
-    return ClassifierNoise(u=u, goal_u=jax.random.uniform(jax.random.fold_in(key, 1), (params.max_targets, 2)))
 
 
 def wrong_class_offset(u: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
@@ -119,19 +101,29 @@ def classify(
     target_heading: jnp.ndarray,
     target_class: jnp.ndarray,
     active: jnp.ndarray,
-    noise: ClassifierNoise,
+    wrong_u: jnp.ndarray,
     params: EnvParams,
+    target_image: jnp.ndarray | None = None,
+    pixel_noise: jnp.ndarray | None = None,
 ) -> tuple[jnp.ndarray, jnp.ndarray]:
-    """Classifier output (M, C) for every target and whether it produced evidence (M,) bool."""
+    """Classifier output (M, C) for every target and whether it produced evidence (M,) bool.
+    `wrong_u` (M,) uniform in [0, 1): a reading points to a wrong class where it is below
+    `error_rate` (`jaxclass.sim.env.StepNoise`)."""
     if params.pose_library:
         return classify_library(drone_pos, drone_yaw, target_pos, target_heading, target_class, active, params)
     c = params.num_classes
     trap = project_trapezoids(drone_pos, drone_yaw, target_pos, target_heading, params)
+    if params.observation_model == "cnn":  # the camera's crops read by the CNN (jaxclass.perception)
+        from jaxclass.perception.reading import classify_cnn
+
+        image = jnp.zeros_like(target_class) if target_image is None else target_image
+        return classify_cnn(drone_pos, drone_yaw, target_pos, target_heading, target_class, image, active,
+                            pixel_noise, trap.in_view & (trap.area >= params.min_area_px), params)
     visible = line_of_sight(camera_centre(drone_pos, params), target_pos, active, params)
     detected = active & trap.in_view & trap.facing & visible & (trap.area >= params.min_area_px)
     p_top = 1.0 / c + (params.p_max - 1.0 / c) * evidence(trap, params)
-    wrong = noise.u < params.error_rate
-    read_class = jnp.where(wrong, (target_class + wrong_class_offset(noise.u, params)) % c, target_class)
+    wrong = wrong_u < params.error_rate
+    read_class = jnp.where(wrong, (target_class + wrong_class_offset(wrong_u, params)) % c, target_class)
     onehot = jax.nn.one_hot(read_class, c)
     probs = onehot * p_top[:, None] + (1.0 - onehot) * ((1.0 - p_top) / (c - 1))[:, None]
     probs = jnp.where(detected[:, None], probs, 1.0 / c)

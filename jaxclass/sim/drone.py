@@ -39,22 +39,23 @@ def viewpoint_displacement(action: jnp.ndarray, params: EnvParams) -> tuple[jnp.
 
 
 def move_drone(
-    pos: jnp.ndarray, yaw: jnp.ndarray, action: jnp.ndarray, params: EnvParams
+    pos: jnp.ndarray, yaw: jnp.ndarray, d_body: jnp.ndarray, dyaw: jnp.ndarray, params: EnvParams
 ) -> tuple[jnp.ndarray, jnp.ndarray, jnp.ndarray]:
     """First-order model: jump to the recommended viewpoint, kept inside the arena.
 
-    `pos` (2,) m and `yaw` () rad in the world frame; returns new position, new yaw and the world-
-    frame velocity over the step (m/s).
+    `pos` (2,) m and `yaw` () rad in the world frame, the viewpoint displacement `d_body` (2,) m
+    in the body frame and `dyaw` rad (`viewpoint_displacement`); returns new position, new yaw
+    and the world-frame velocity over the step (m/s).
     """
-    d_body, dyaw = viewpoint_displacement(action, params)
     new_pos = jnp.clip(pos + rotate(d_body, yaw), 0.0, params.arena_size)
     new_yaw = wrap_angle(yaw + dyaw)
     return new_pos, new_yaw, (new_pos - pos) / params.dt
 
 
 def fly_quadrotor(quad_state: jnp.ndarray, mpc_z: jnp.ndarray, pos: jnp.ndarray, yaw: jnp.ndarray,
-                  action: jnp.ndarray, params: EnvParams):
-    """The MPC flies the quadrotor for dt toward the recommended viewpoint (paper §IV-C).
+                  d_body: jnp.ndarray, dyaw: jnp.ndarray, params: EnvParams):
+    """The MPC flies the quadrotor for dt toward the recommended viewpoint (paper §IV-C), given as
+    its body-frame displacement `d_body` (2,) m and `dyaw` rad (`viewpoint_displacement`).
 
     The MPC's goal is where the recommended motion leads over its horizon: the displacement of
     this step extrapolated to the horizon's length (N tau_l / dt times, 4 by default), inside the
@@ -63,7 +64,6 @@ def fly_quadrotor(quad_state: jnp.ndarray, mpc_z: jnp.ndarray, pos: jnp.ndarray,
     v_max (docs/mpc.md). `dt / tau_l` MPC steps. Returns new (quad_state, mpc_z, planar
     position, yaw, planar velocity); the planar position is kept inside the arena.
     """
-    d_body, dyaw = viewpoint_displacement(action, params)
     lookahead = params.mpc.horizon * params.quad.tau_l / params.dt
     target = jnp.clip(pos + lookahead * rotate(d_body, yaw), 0.0, params.arena_size)
     goal = jnp.concatenate([target, jnp.array([params.drone_altitude]), (yaw + dyaw)[None]])

@@ -1,4 +1,5 @@
-"""The environment's public functions: `reset`, `step` (with auto-reset) and `transition`.
+"""The environment's public functions: `reset`, `step` (with auto-reset), `step_no_reset` and
+`transition`, and the step's random draws (`StepNoise`).
 
 One step (docs/api.md): action -> viewpoint -> first-order drone -> targets move and rebound ->
 classifier model for every target -> conflation into beliefs -> classified flags -> reward of
@@ -7,10 +8,11 @@ eq. (5) -> features -> auto-reset where the episode ended.
 
 from __future__ import annotations
 
+import chex
 import jax
 import jax.numpy as jnp
 
-from jaxclass.sim.classifier import ClassifierNoise, classify, draw_noise
+from jaxclass.sim.classifier import classify
 from jaxclass.sim.conflation import conflate
 from jaxclass.sim.drone import (
     fly_quadrotor,
@@ -26,6 +28,30 @@ from jaxclass.sim.state import EnvState, Observation
 from jaxclass.sim.targets import move_targets, move_walkers
 
 
+@chex.dataclass
+class StepNoise:
+    """Every random draw of one step, per target slot: a reading points to a wrong class where
+    `wrong_u < error_rate` (the classifier model), `goal_u` places new walker goals (None with
+    constant-velocity dynamics). Drawn by `draw_noise`; `transition` is deterministic given it."""
+
+    wrong_u: chex.Array  # (M,) float in [0, 1)
+    goal_u: chex.Array | None = None  # (M, 2) float in [0, 1)
+    pixel: chex.Array | None = None  # (M, S, S) standard normals: sensor noise (observation_model="cnn")
+
+
+def draw_noise(key: jax.Array, params: EnvParams) -> StepNoise:
+    """One uniform per slot (and two per slot for goals). With JAX's partitionable threefry (the
+    default), element i of a 1-D draw does not depend on the length, so padding changes no active
+    target's draw."""
+    m = params.max_targets
+    u = jax.random.uniform(key, (m,))
+    goal_u = jax.random.uniform(jax.random.fold_in(key, 1), (m, 2)) if params.has_goals else None
+    pixel = None
+    if params.observation_model == "cnn":
+        pixel = jax.random.normal(jax.random.fold_in(key, 2), (m, params.crop_px, params.crop_px))
+    return StepNoise(wrong_u=u, goal_u=goal_u, pixel=pixel)
+
+
 def reset(key: jax.Array, params: EnvParams = EnvParams()) -> tuple[Observation, EnvState]:
     """Start a domain-randomised episode: returns (obs, state)."""
     state = reset_state(key, params)
@@ -33,7 +59,7 @@ def reset(key: jax.Array, params: EnvParams = EnvParams()) -> tuple[Observation,
 
 
 def transition(
-    state: EnvState, action: jax.Array, noise: ClassifierNoise, params: EnvParams
+    state: EnvState, action: jax.Array, noise: StepNoise, params: EnvParams
 ) -> tuple[EnvState, jax.Array, jax.Array, jax.Array, dict]:
     """One deterministic step given the classifier's random draws; no auto-reset.
 
@@ -44,9 +70,9 @@ def transition(
     d_body, dyaw = viewpoint_displacement(a, params)
     if params.drone_model == "quadrotor":
         quad_state, mpc_z, drone_pos, drone_yaw, drone_vel = fly_quadrotor(
-            state.quad_state, state.mpc_z, state.drone_pos, state.drone_yaw, a, params)
+            state.quad_state, state.mpc_z, state.drone_pos, state.drone_yaw, d_body, dyaw, params)
     else:
-        drone_pos, drone_yaw, drone_vel = move_drone(state.drone_pos, state.drone_yaw, a, params)
+        drone_pos, drone_yaw, drone_vel = move_drone(state.drone_pos, state.drone_yaw, d_body, dyaw, params)
         quad_state, mpc_z = state.quad_state, state.mpc_z
     if params.has_goals:
         pos, vel, heading, goal = move_walkers(
@@ -57,7 +83,8 @@ def transition(
             state.target_pos, state.target_vel, state.target_heading, state.target_static, state.active, params
         )
         goal = state.target_goal
-    probs, detected = classify(drone_pos, drone_yaw, pos, heading, state.target_class, state.active, noise, params)
+    probs, detected = classify(drone_pos, drone_yaw, pos, heading, state.target_class, state.active, noise.wrong_u,
+                               params, state.target_image, noise.pixel)
     fuse = state.active & ~state.classified
     belief = jnp.where(fuse[:, None], conflate(state.belief, probs), state.belief)
     classified = state.classified | (state.active & (jnp.max(belief, axis=-1) > params.b_max))
@@ -97,6 +124,16 @@ def transition(
     return next_state, r, terminated, truncated, info
 
 
+def step_no_reset(
+    key: jax.Array, state: EnvState, action: jax.Array, params: EnvParams = EnvParams()
+) -> tuple[Observation, EnvState, jax.Array, jax.Array, jax.Array, dict]:
+    """One step of dt seconds with no auto-reset: (obs, next_state, reward, terminated, truncated,
+    info) of the state reached, for code that runs whole episodes (evaluation, rendering). `step`
+    with the same key gives the same next state while the episode goes on."""
+    next_state, r, terminated, truncated, info = transition(state, action, draw_noise(key, params), params)
+    return observe(next_state, params), next_state, r, terminated, truncated, info
+
+
 def step(
     key: jax.Array, state: EnvState, action: jax.Array, params: EnvParams = EnvParams()
 ) -> tuple[Observation, EnvState, jax.Array, jax.Array, jax.Array, dict]:
@@ -108,11 +145,10 @@ def step(
     is the observation of the state reached, before any reset, for bootstrapping on truncation).
     """
     k_noise, k_reset = jax.random.split(key)
-    next_state, r, terminated, truncated, info = transition(state, action, draw_noise(k_noise, params), params)
+    final_obs, next_state, r, terminated, truncated, info = step_no_reset(k_noise, state, action, params)
     done = terminated | truncated
     fresh = reset_state(k_reset, params)
     state_out = jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), fresh, next_state)
-    final_obs = observe(next_state, params)
     obs = jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), observe(fresh, params), final_obs)
     info = dict(info, done=done, final_obs=final_obs)
     return obs, state_out, r, terminated, truncated, info

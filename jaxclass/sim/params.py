@@ -13,6 +13,7 @@ import math
 import jax
 
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
+from jaxclass import settings
 from jaxclass.features import NUM_FEATURES
 from jaxclass.validate import check_float, check_int
 from jaxclass.sim.goal_walkers import GoalWalkerParams
@@ -20,6 +21,8 @@ from jaxclass.sim.social_forces import SocialForceParams
 
 DRONE_MODELS = ("first_order", "quadrotor")
 DYNAMICS = ("constant_velocity", "social_forces", "goal_walkers")
+OBSERVATION_MODELS = ("synthetic", "cnn")
+NUM_DIGITS = 10  # classes the CNN observation model reads (jaxclass.perception)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -78,6 +81,13 @@ class EnvParams:
     outside_penalty: float = 0.1  # evidence factor when the trapezoid leaves the image
     error_rate: float = 0.05  # probability that a detection points to a wrong class
     pose_library: str = ""  # path of a pose-library .npz: if set, readings come from it (paper §VII-A)
+    # "synthetic": the trapezoid model above; "cnn": a CNN reads each target's digit from the
+    # camera's rendered crop (jaxclass.perception, docs/perception.md; classes = digits 0..C-1)
+    observation_model: str = "synthetic"
+    crop_px: int = 16  # px, side of the crop the CNN reads
+    camera_blur_px: float = 1.5  # px, Gaussian blur of the camera at its own resolution
+    sensor_noise: float = 0.5  # std of the sensor noise per image pixel (ink contrast = 1)
+    cnn_weights: str = ""  # path of the CNN's weights (.npz); "" = the shipped ones
 
     # --- domain randomisation on reset (paper §V-C) -------------------------------------------
     randomize_beliefs: bool = False  # random initial beliefs below b_max (for training)
@@ -123,6 +133,20 @@ class EnvParams:
         check_float(self, "error_rate", 0.0, 1.0)
         check_float(self, "outside_penalty", 0.0, 1.0)
         check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
+        if self.observation_model not in OBSERVATION_MODELS:
+            raise ValueError(f"EnvParams.observation_model must be one of {OBSERVATION_MODELS}, "
+                             f"got {self.observation_model!r}")
+        if self.observation_model == "cnn":
+            if self.pose_library:
+                raise ValueError("EnvParams.pose_library must be '' with observation_model='cnn' (the library "
+                                 "approximates a model; choose one)")
+            check_int(self, "num_classes", 2, NUM_DIGITS)
+        check_int(self, "crop_px", 4, 128)
+        check_float(self, "camera_blur_px", 0.0, 100.0)
+        check_float(self, "sensor_noise", 0.0, 100.0)
+        if not isinstance(self.cnn_weights, str):
+            raise ValueError(f"EnvParams.cnn_weights must be a path string ('' for the shipped weights), "
+                             f"got {self.cnn_weights!r}")
         if not isinstance(self.pose_library, str):
             raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
                              f"got {self.pose_library!r}")
@@ -192,6 +216,21 @@ class EnvParams:
     def replace(self, **changes) -> "EnvParams":
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict:
+        """Every field, nested settings included, ready for JSON (`from_dict` rebuilds it)."""
+        return settings.to_dict(self)
+
+    @classmethod
+    def from_dict(cls, data) -> "EnvParams":
+        """EnvParams from a `to_dict` result; absent fields keep their defaults, unknown ones raise."""
+        return settings.from_dict(cls, data)
+
+    def changed_fields(self) -> dict:
+        """{field: value} of the top-level fields that differ from the defaults (for logs)."""
+        default = EnvParams()
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+                if getattr(self, f.name) != getattr(default, f.name)}
 
 
 # EnvParams is a pytree with no leaves: its value lives in the tree structure, so `jax.jit`

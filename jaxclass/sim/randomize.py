@@ -19,6 +19,8 @@ from jaxclass.sim.state import EnvState
 
 _CELL_GAP = 0.15  # m, clearance of a target from its cell's border
 
+IMAGES_PER_CLASS = 60  # held-out digit images per class (jaxclass/perception/digits.npz; checked by its test)
+
 
 def _uniform_block(key: jax.Array, params: EnvParams) -> dict[str, jnp.ndarray]:
     """All uniforms a reset needs, from one draw (one threefry call is much cheaper on the CPU
@@ -135,6 +137,8 @@ def reset_state(key: jax.Array, params: EnvParams) -> EnvState:
         target_heading=heading,
         target_static=static,
         target_class=target_class,
+        # its own stream: drawing it changes no other draw of the episode
+        target_image=jax.random.randint(jax.random.fold_in(key, 3), (m,), 0, IMAGES_PER_CLASS, jnp.int32),
         target_goal=sample_goals(jax.random.fold_in(key, 2), params),
         target_desired_speed=jnp.where(static, 0.0, jnp.minimum(jnp.sqrt(jnp.sum(vel * vel, -1)),
                                                                 params.target_speed_max)).astype(jnp.float32),

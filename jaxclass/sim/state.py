@@ -20,6 +20,7 @@ class EnvState:
     target_heading: chex.Array  # (M,) rad, direction the class marks face
     target_static: chex.Array  # (M,) bool, static targets never move (fixed obstacles)
     target_class: chex.Array  # (M,) int32 ground truth in [0, C)
+    target_image: chex.Array  # (M,) int32, which held-out digit image of its class a target shows (observation_model="cnn")
     target_goal: chex.Array  # (M, 2) m, walker goal (unused with constant velocity)
     target_desired_speed: chex.Array  # (M,) m/s, walkers' desired speed (0 for static targets)
     active: chex.Array  # (M,) bool, real targets

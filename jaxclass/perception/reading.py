@@ -1,0 +1,72 @@
+"""The CNN observation model (`EnvParams(observation_model="cnn")`): each target's crop rendered
+from the drone's camera (`jaxclass.perception.crop`) is read by the CNN (`jaxclass.perception.cnn`),
+inside the jitted step.
+
+The reading follows the paper's rule for its learned detector (§VII-A): a target is detected when
+its projected front plate is in view with area >= B_a (`min_area_px`, the synthetic model's
+trapezoid) and some of its plate is unoccluded; the CNN's softmax over the episode's C classes
+(digits 0..C-1) and its "no digit" output gives the top digit and its score p; the reading is p on
+that digit and (1 - p) spread evenly over the others, and uniform when nothing is detected, when
+"no digit" scores higher than the top digit (the detector reports no box) or p is below 1/C. There
+is no `error_rate`: the CNN's own mistakes are the errors, and it can be confidently wrong.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass.perception.cnn import cnn_logits, load_cnn
+from jaxclass.perception.crop import render_crops
+from jaxclass.perception.digits import test_images
+from jaxclass.sim.params import EnvParams
+
+
+@functools.lru_cache(maxsize=4)
+def _model(path: str, crop_px: int, num_classes: int):
+    params, config = load_cnn(path)
+    if config.crop_px != crop_px:
+        raise ValueError(f"EnvParams.crop_px is {crop_px} but the CNN weights {path or '(shipped)'} read "
+                         f"{config.crop_px} px crops")
+    if config.num_classes < num_classes:
+        raise ValueError(f"EnvParams.num_classes is {num_classes} but the CNN reads {config.num_classes} classes")
+    return params
+
+
+def with_observation_model(env: EnvParams, model: str, num_classes: int | None = None) -> EnvParams:
+    """`env` read by `model` ("synthetic" or "cnn"): the CNN drops any pose library and reads
+    `num_classes` digits (default: all ten); the synthetic model keeps `env`'s class count
+    unless given one."""
+    if model == "cnn":
+        return env.replace(observation_model="cnn", pose_library="", num_classes=num_classes or 10)
+    return env.replace(observation_model="synthetic", num_classes=num_classes or env.num_classes)
+
+
+def reading_from_probs(probs: jnp.ndarray, detected: jnp.ndarray, num_classes: int) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """The paper's rule on softmax outputs (M, C + 1), the last "no digit": (readings (M, C), detected (M,))."""
+    c = num_classes
+    digits, none = probs[:, :c], probs[:, c]
+    p_top = jnp.max(digits, axis=-1)
+    onehot = jax.nn.one_hot(jnp.argmax(digits, axis=-1), c)
+    reading = onehot * p_top[:, None] + (1.0 - onehot) * ((1.0 - p_top) / (c - 1))[:, None]
+    detected = detected & (p_top > none) & (p_top > 1.0 / c)
+    return jnp.where(detected[:, None], reading, 1.0 / c), detected
+
+
+def cnn_probs(crops: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
+    """Softmax (M, C + 1) of the CNN over the episode's C digits and "no digit", for crops (M, S, S)."""
+    weights = _model(params.cnn_weights, params.crop_px, params.num_classes)
+    logits = cnn_logits(weights, crops)
+    return jax.nn.softmax(jnp.concatenate([logits[..., :params.num_classes], logits[..., -1:]], -1), axis=-1)
+
+
+def classify_cnn(drone_pos, drone_yaw, target_pos, target_heading, target_class, target_image, active, pixel_noise,
+                 in_view_and_large, params: EnvParams):
+    """Readings (M, C) and whether each carried evidence (M,); `in_view_and_large` (M,) is the
+    detector's geometric test (centre in the image, plate area >= B_a)."""
+    images = jnp.asarray(test_images())[target_class, target_image]
+    crops, info = render_crops(drone_pos, drone_yaw, target_pos, target_heading, images, active, pixel_noise, params)
+    detected = active & in_view_and_large & (info["plate_visible"] > 0)
+    return reading_from_probs(cnn_probs(crops, params), detected, params.num_classes)

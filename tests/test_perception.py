@@ -1,0 +1,179 @@
+"""What the camera sees (`jaxclass.perception.crop`) against hand-worked cases, the shipped CNN's
+accuracy, and the CNN observation model inside the simulator's step (issue 15)."""
+
+import math
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import make_state
+from jaxclass.perception import digits
+from jaxclass.perception.cnn import cnn_logits, load_cnn
+from jaxclass.perception.crop import PLATE, render_crops
+from jaxclass.perception.reading import reading_from_probs
+from jaxclass.sim import EnvParams, step
+from jaxclass.sim.randomize import IMAGES_PER_CLASS
+
+# camera level with the digit's centre, optical axis horizontal: the plate maps affinely onto the image
+LEVEL = EnvParams(max_targets=3, observation_model="cnn", num_classes=10, drone_altitude=0.9, camera_pitch=0.0,
+                  camera_blur_px=0.0)
+DIGIT = jnp.asarray(digits.test_images()[3, 0])
+
+
+def _render(params, d=6.0, angle_deg=0.0, others=(), noise=None, image=DIGIT):
+    """One target at distance d straight ahead of a drone at (20, 25) looking along +x, turned by
+    `angle_deg` from facing the camera; `others`: positions of more targets (blockers)."""
+    m = params.max_targets
+    pos = np.full((m, 2), -100.0, np.float32)
+    pos[0] = (20.0 + d, 25.0)
+    active = np.zeros(m, bool)
+    active[0] = True
+    for i, p in enumerate(others):
+        pos[i + 1], active[i + 1] = p, True
+    heading = np.zeros(m, np.float32)
+    heading[0] = math.pi + math.radians(angle_deg)
+    images = jnp.broadcast_to(image, (m, 8, 8))
+    crops, info = render_crops(jnp.array([20.0, 25.0]), jnp.asarray(0.0), jnp.asarray(pos), jnp.asarray(heading),
+                               images, jnp.asarray(active), noise, params)
+    return np.asarray(crops[0]), {k: np.asarray(v)[0] for k, v in info.items()}
+
+
+def _upsampled(image, s):
+    """Independent reference: the 8x8 image bilinearly resampled at the centres of an s x s grid."""
+    img = np.asarray(image, np.float64)
+    out = np.zeros((s, s))
+    for i in range(s):
+        for j in range(s):
+            y, x = (i + 0.5) / s * 8 - 0.5, (j + 0.5) / s * 8 - 0.5
+            y0, x0 = math.floor(y), math.floor(x)
+            for yy, wy in ((y0, 1 - (y - y0)), (y0 + 1, y - y0)):
+                for xx, wx in ((x0, 1 - (x - x0)), (x0 + 1, x - x0)):
+                    if 0 <= yy < 8 and 0 <= xx < 8:
+                        out[i, j] += wy * wx * img[yy, xx]
+    return out
+
+
+def test_frontal_view_is_the_digit_up_to_scale():
+    for d in (3.0, 8.0):
+        crop, info = _render(LEVEL, d)
+        np.testing.assert_allclose(info["side_px"], LEVEL.focal_px * 2 * LEVEL.target_radius / d, rtol=1e-4)
+        ref = PLATE + (1 - PLATE) * _upsampled(DIGIT, LEVEL.crop_px)
+        np.testing.assert_allclose(crop, ref, atol=0.02)
+        assert info["plate_visible"] == pytest.approx(1.0)
+
+
+def test_back_view_and_full_occlusion_show_no_digit():
+    back, info = _render(LEVEL, 6.0, 180.0)
+    assert info["plate_visible"] == pytest.approx(1.0)  # the plate is there ...
+    np.testing.assert_allclose(back, PLATE, atol=1e-3)  # ... without ink
+    # a blocker halfway, on the line of sight: it fills the view with its own body
+    hidden, info = _render(LEVEL, 8.0, 0.0, others=[(24.0, 25.0)])
+    assert info["plate_visible"] == 0.0
+    assert hidden.max() <= PLATE + 1e-3
+    # a blocker beside the line of sight hides part of the digit only
+    part, info = _render(LEVEL, 8.0, 0.0, others=[(24.0, 25.55)])
+    assert 0.05 < info["plate_visible"] < 0.95 and part.max() > 0.5
+
+
+@pytest.mark.parametrize("angle", [0.0, 30.0, 45.0, 60.0, 75.0])
+def test_foreshortening_by_the_cosine_of_the_angle(angle):
+    _, info = _render(LEVEL, 12.0, angle)  # far: perspective across the plate is small
+    assert info["plate_visible"] == pytest.approx(math.cos(math.radians(angle)), abs=0.05)
+
+
+def test_noise_and_blur_grow_with_distance():
+    p = LEVEL.replace(camera_blur_px=1.5)
+    noise = jax.random.normal(jax.random.PRNGKey(0), (3, p.crop_px, p.crop_px))
+    near_clean, _ = _render(p, 3.0)
+    near, _ = _render(p, 3.0, noise=noise)
+    far_clean, _ = _render(p, 12.0)
+    far, _ = _render(p, 12.0, noise=noise)
+    # noise std in crop pixels: sensor_noise * S / side_px
+    for clean, noisy, d in ((near_clean, near, 3.0), (far_clean, far, 12.0)):
+        side = p.focal_px * 2 * p.target_radius / d
+        assert np.std(noisy - clean) == pytest.approx(p.sensor_noise * p.crop_px / side, rel=0.2)
+    assert np.abs(np.diff(far_clean, axis=1)).mean() < np.abs(np.diff(near_clean, axis=1)).mean()  # blurrier
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(-5, 55), st.floats(-5, 55), st.floats(-10, 10), st.floats(-5, 55), st.floats(-5, 55),
+       st.floats(-10, 10), st.sampled_from([0.0, 0.5, 1.4]))
+def test_never_nan_for_any_pose(dx, dy, yaw, tx, ty, heading, pitch):
+    p = EnvParams(max_targets=2, observation_model="cnn", camera_pitch=pitch)
+    pos = jnp.array([[tx, ty], [dx, dy]])  # the second target may sit right under the camera
+    crops, info = render_crops(jnp.array([dx, dy]), jnp.asarray(yaw), pos, jnp.array([heading, 0.0]),
+                               jnp.broadcast_to(DIGIT, (2, 8, 8)), jnp.ones(2, bool),
+                               jnp.ones((2, p.crop_px, p.crop_px)), p)
+    assert np.all(np.isfinite(np.asarray(crops)))
+    assert all(np.all(np.isfinite(np.asarray(v))) for v in info.values())
+
+
+def test_digits_split_and_the_simulators_image_count():
+    test, (train, labels) = digits.test_images(), digits.train_set()
+    assert test.shape == (10, IMAGES_PER_CLASS, 8, 8) and digits.images_per_class() == IMAGES_PER_CLASS
+    assert train.shape[0] == labels.shape[0] == 1797 - test.shape[0] * test.shape[1]
+    assert set(np.unique(labels)) == set(range(10)) and 0.0 <= test.min() and test.max() <= 1.0
+    # split by image: no held-out image is also a training image
+    flat_test = {x.tobytes() for x in test.reshape(-1, 64)}
+    assert sum(x.tobytes() in flat_test for x in train.reshape(-1, 64)) < 10  # (a few duplicate scans exist)
+
+
+def _accuracy(params, d, angle, key):
+    test = digits.test_images()
+    crops = []
+    for c in range(10):
+        for k in range(0, IMAGES_PER_CLASS, 6):
+            crops.append(_render(EnvParams(max_targets=3, observation_model="cnn", num_classes=10), d, angle,
+                                 noise=jax.random.normal(jax.random.fold_in(key, 100 * c + k), (3, 16, 16)),
+                                 image=jnp.asarray(test[c, k]))[0])
+    logits = np.asarray(cnn_logits(params, jnp.asarray(np.stack(crops))))
+    labels = np.repeat(np.arange(10), len(range(0, IMAGES_PER_CLASS, 6)))
+    return float(np.mean(np.argmax(logits[:, :10], -1) == labels)), float(np.mean(np.argmax(logits, -1) == 10))
+
+
+def test_shipped_cnn_reads_frontal_digits_and_fails_where_nothing_is_visible():
+    params, config = load_cnn()
+    assert config.num_classes == 10 and config.crop_px == 16
+    key = jax.random.PRNGKey(7)
+    acc_near, _ = _accuracy(params, 4.0, 0.0, key)
+    acc_oblique, _ = _accuracy(params, 4.0, 80.0, key)
+    _, none_back = _accuracy(params, 4.0, 180.0, key)
+    assert acc_near >= 0.85, acc_near  # held-out digits, frontal at 4 m (docs/perception.md)
+    assert acc_oblique < acc_near - 0.2
+    assert none_back >= 0.9  # from behind it says "no digit"
+
+
+def test_reading_rule():
+    probs = jnp.array([[0.7, 0.1, 0.1, 0.1], [0.2, 0.1, 0.1, 0.6], [0.3, 0.3, 0.3, 0.1]])  # 3 digits + none
+    reading, detected = reading_from_probs(probs, jnp.ones(3, bool), 3)
+    np.testing.assert_allclose(np.asarray(reading[0]), [0.7, 0.15, 0.15], atol=1e-6)
+    np.testing.assert_allclose(np.asarray(reading[1]), [1 / 3] * 3, atol=1e-6)  # "no digit" wins: nothing
+    np.testing.assert_allclose(np.asarray(reading[2]), [1 / 3] * 3, atol=1e-6)  # p = 0.3 < 1/3: nothing
+    assert np.asarray(detected).tolist() == [True, False, False]
+
+
+def test_cnn_observation_model_in_the_jitted_step():
+    """A target 5 m ahead facing the camera is read as its digit through the step (renderer + CNN
+    inside jit); one seen from behind gives no reading."""
+    p = EnvParams(max_targets=3, observation_model="cnn", num_classes=10)
+    s = make_state(p, drone_pos=(20.0, 25.0), targets=[{"pos": (25.0, 25.0), "heading": math.pi, "cls": 7},
+                                                     {"pos": (25.0, 29.0), "heading": 0.4, "cls": 2}])
+    s = s.replace(target_image=jnp.array([3, 5, 0], jnp.int32))
+    jstep = jax.jit(step, static_argnums=3)
+    right = 0
+    for t in range(10):
+        obs, s2, r, term, trunc, info = jstep(jax.random.PRNGKey(t), s, jnp.zeros(3), p)
+        m = np.asarray(s2.measurement)
+        assert np.all(np.isfinite(m)) and np.allclose(m.sum(-1), 1.0, atol=1e-5)
+        assert np.all(np.isfinite(np.asarray(obs.features)))
+        right += int(np.argmax(m[0]) == 7 and m[0].max() > 0.5)
+        np.testing.assert_allclose(m[1], 0.1, atol=1e-6)  # its back: "no digit", a uniform reading
+    assert right >= 8
+    with pytest.raises(ValueError, match="EnvParams.pose_library must be '' with observation_model='cnn'"):
+        EnvParams(observation_model="cnn", pose_library="x.npz")
+    with pytest.raises(ValueError, match=r"EnvParams.num_classes must be in \[2, 10\]"):
+        EnvParams(observation_model="cnn", num_classes=12)

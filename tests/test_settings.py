@@ -1,0 +1,123 @@
+"""Settings to and from dicts, `FIELD=VALUE` assignments and the training config that owns the
+environment and the network config (`jaxclass.settings`, `jaxclass.train_config`)."""
+
+import dataclasses
+import json
+import math
+
+import pytest
+
+from jaxclass import nets, settings
+from jaxclass.mpc.params import MPCParams, QuadrotorParams
+from jaxclass.ppo import PRESETS, Phase, PPOConfig
+from jaxclass.sim import EnvParams
+from jaxclass.sim.social_forces import SocialForceParams
+from jaxclass.train_config import TrainConfig, assign_env, assign_net
+
+
+def test_env_params_round_trip_through_json_with_nested_settings():
+    env = EnvParams(dynamics="social_forces", arena_size=40.0, num_classes=3, b_max=0.9, p_max=0.7,
+                    social=SocialForceParams(v0=3.0), quad=QuadrotorParams(drag_x=0.3), mpc=MPCParams(horizon=10),
+                    drone_model="quadrotor", pose_library="lib.npz")
+    back = EnvParams.from_dict(json.loads(json.dumps(env.to_dict())))
+    assert back == env and hash(back) == hash(env)
+    assert back.social.v0 == 3.0 and back.mpc.horizon == 10  # nested settings rebuilt as their classes
+    assert EnvParams.from_dict({}) == EnvParams()  # absent fields keep their defaults
+
+
+@pytest.mark.parametrize("name", sorted(nets.NETWORKS))
+def test_every_network_config_round_trips(name):
+    config = nets.default_config(name)
+    back = nets.config_from_dict(name, json.loads(json.dumps(settings.to_dict(config))))
+    assert back == config and type(back) is type(config)
+    assert nets.config_from_dict(name, None) == config
+
+
+def test_unknown_fields_are_named():
+    with pytest.raises(ValueError, match=r"unknown EnvParams field\(s\) \['arena'\]; known: .*arena_size"):
+        EnvParams.from_dict({"arena": 3})
+    with pytest.raises(ValueError, match=r"unknown EnvParams.social field\(s\) \['vv'\]"):
+        EnvParams.from_dict({"social": {"vv": 1}})
+    with pytest.raises(ValueError, match="network_config of 'attention'"):
+        nets.config_from_dict("attention", {"heads": 4})
+
+
+def test_assign_reads_each_type_and_nests():
+    env = EnvParams()
+    assert settings.assign(env, "dynamics=social_forces", "--env").dynamics == "social_forces"
+    assert settings.assign(env, "arena_size=40", "--env").arena_size == 40.0
+    assert settings.assign(env, "num_classes=3", "--env").num_classes == 3
+    assert settings.assign(env, "randomize_beliefs=true", "--env").randomize_beliefs is True
+    assert settings.assign(env, "camera_pitch=0.5", "--env").camera_pitch == 0.5
+    assert settings.assign(env, "social.v0=3.5", "--env").social.v0 == 3.5
+    assert settings.assign(env, "mpc.horizon=10", "--env").mpc.horizon == 10
+    assert settings.assign(env, 'social={"v0": 4}', "--env").social == SocialForceParams(v0=4.0)
+    assert settings.assign(env, "pose_library=", "--env").pose_library == ""
+    mlp = nets.MLPConfig()
+    assert settings.assign(mlp, "hidden=32,16", "--net").hidden == (32, 16)
+    assert settings.assign(mlp, "hidden=[8]", "--net").hidden == (8,)
+
+
+@pytest.mark.parametrize("text, needle", [
+    ("dynamic=x", "--env: EnvParams has no field 'dynamic'; known: .*dynamics"),
+    ("social.vv=1", "--env: EnvParams.social has no field 'vv'"),
+    ("arena_size.x=1", "--env: EnvParams.arena_size has no fields"),
+    ("arena_size=big", "--env: EnvParams.arena_size must be float-valued, got 'big'"),
+    ("num_classes=2.5", "--env: EnvParams.num_classes must be int-valued"),
+    ("randomize_beliefs=maybe", "must be bool-valued"),
+    ("dynamics", "--env takes FIELD=VALUE"),
+    ("arena_size=-1", r"EnvParams.arena_size must be finite and in \(0.0, inf\]"),  # the class's own check
+    ("dynamics=flying", "EnvParams.dynamics must be one of"),
+])
+def test_assign_errors_name_the_field(text, needle):
+    with pytest.raises(ValueError, match=needle):
+        settings.assign(EnvParams(), text, "--env")
+
+
+def test_env_target_counts_come_from_the_phases():
+    with pytest.raises(ValueError, match="--env: max_targets is set by the phases"):
+        assign_env(EnvParams(), "max_targets=30")
+    config = TrainConfig(phases=(Phase(1000, 2, 5), Phase(1000, 1, 9)), env=EnvParams(dynamics="social_forces"))
+    assert (config.env.min_targets, config.env.max_targets) == (2, 5)  # saved: the first phase's
+    e2 = config.env_for(config.phases[1])
+    assert (e2.min_targets, e2.max_targets, e2.dynamics, e2.randomize_beliefs) == (1, 9, "social_forces", True)
+
+
+def test_train_config_round_trip_and_old_files():
+    config = TrainConfig.from_ppo(PRESETS["distill"], env=EnvParams(dynamics="goal_walkers", arena_size=40.0),
+                                  network_config=nets.AttentionConfig(num_heads=2, head_dim=8))
+    d = json.loads(json.dumps(config.to_dict()))
+    assert d["env"]["dynamics"] == "goal_walkers" and d["network_config"]["num_heads"] == 2
+    back = TrainConfig.from_dict(d)
+    assert back == config and hash(back) == hash(config)
+    old = PPOConfig(network="deepsets").to_dict()  # a config.json written before the env was saved
+    cfg = TrainConfig.from_dict(old)
+    assert cfg.env == EnvParams().replace(randomize_beliefs=True) and cfg.network_config == nets.DeepSetsConfig()
+    assert TrainConfig.from_ppo(PPOConfig()).network_config == nets.AttentionConfig()  # None: the default
+
+
+def test_train_config_errors():
+    with pytest.raises(ValueError, match="must be a DeepSetsConfig for network 'deepsets'"):
+        TrainConfig(network="deepsets", network_config=nets.AttentionConfig())
+    with pytest.raises(ValueError, match="PPOConfig.network must be one of"):
+        TrainConfig(network="transformer")
+    with pytest.raises(ValueError, match=r"network_config.max_targets \(12\) of the 'mlp' network must equal every "
+                                         r"phase's max_targets \(phase 1 has 3\)"):
+        TrainConfig(network="mlp", phases=(Phase(1000, 1, 3),))
+    assert TrainConfig(network="mlp", network_config=nets.MLPConfig(max_targets=3), phases=(Phase(1000, 1, 3),))
+    with pytest.raises(ValueError, match="phase 1 .* does not fit the environment: EnvParams.max_targets must be in"):
+        TrainConfig(phases=(Phase(1000, 1, 30),), env=EnvParams(arena_size=5.0, max_targets=4))
+    with pytest.raises(ValueError, match="--net: AttentionConfig has no field 'heads'"):
+        assign_net(nets.AttentionConfig(), "heads=2")
+
+
+def test_every_env_field_is_settable_from_text():
+    """Each top-level EnvParams field can be written back as FIELD=VALUE text (what --env takes)."""
+    env = EnvParams()
+    for f in dataclasses.fields(env):
+        v = getattr(env, f.name)
+        if dataclasses.is_dataclass(v) or f.name in ("min_targets", "max_targets"):
+            continue
+        text = str(v).lower() if isinstance(v, bool) else repr(v) if isinstance(v, float) and not math.isfinite(v) \
+            else str(v)
+        assert getattr(settings.assign(env, f"{f.name}={text}", "--env"), f.name) == v, f.name
