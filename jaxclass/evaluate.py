@@ -32,10 +32,12 @@ import jax
 import numpy as np
 
 from jaxclass import settings
+from jaxclass.files import ArtifactError
 from jaxclass.perception.reading import with_observation_model
 from jaxclass.policies.by_name import PolicySpecError, resolve_policies, training_env
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
+from jaxclass.sim.classifier import check_observation_files
 
 PAPER_DYNAMICS = "constant_velocity,social_forces"  # paper §VI-C/D: the training dynamics and an unseen one
 
@@ -235,6 +237,7 @@ def main(argv: list[str] | None = None) -> int:
                 env = with_observation_model(env, args.observation_model, env.num_classes if given else None)
         except ValueError as err:
             raise UsageError(str(err))
+        check_observation_files(env)
         dynamics = [d for d in (args.dynamics or (env.dynamics if trained_env else PAPER_DYNAMICS)).split(",") if d]
         drone = env.drone_model if args.drone is None else ("quadrotor" if args.drone == "mpc" else "first_order")
         for p in named:
@@ -246,7 +249,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{' (recorded by the trained policy)' if trained_env else ''}; dynamics {','.join(dynamics)}; {drone} drone")
         results = evaluate({p.name: p.policies for p in named}, targets, dynamics, drone, args.episodes, args.seed,
                            args.time_s, env=env)
-    except (UsageError, PolicySpecError) as err:
+    except (UsageError, PolicySpecError, ArtifactError) as err:  # ArtifactError: a pose library or CNN weights file
         ap.error(str(err))
     write_outputs(results, args.out)
     print(f"wrote {args.out}/results.json, results.md and figures")

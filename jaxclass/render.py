@@ -18,10 +18,12 @@ import jax
 import numpy as np
 
 from jaxclass import settings
+from jaxclass.files import ArtifactError
 from jaxclass.policies.by_name import PolicySpecError, resolve_policies, training_env
 from jaxclass.policies.sequential import as_stateful
 from jaxclass.sim import EnvParams, reset, step_no_reset
 from jaxclass.perception.reading import with_observation_model
+from jaxclass.sim.classifier import check_observation_files
 from jaxclass.top_down import draw_top_down
 
 
@@ -129,11 +131,12 @@ def main(argv: list[str] | None = None) -> int:
             if args.drone is not None:
                 changes["drone_model"] = "quadrotor" if args.drone == "mpc" else "first_order"
             params = params.replace(**changes)
+            check_observation_files(params)
         except ValueError as err:
             raise UsageError(str(err))
         states = episode_states(policy, params, args.seed)
         frames = animate(states, params, args.out, args.fps, args.stride, args.dpi)
-    except (UsageError, PolicySpecError) as err:
+    except (UsageError, PolicySpecError, ArtifactError) as err:  # ArtifactError: a pose library or CNN weights file
         ap.error(str(err))
     print(f"wrote {args.out} ({frames} frames, {len(states) - 1} steps)")
     return 0

@@ -2,7 +2,8 @@
 episodes) and by the Gymnasium wrappers' `render()` (`jaxclass.wrappers.render`).
 
 Arena walls, drone with its camera's horizontal field of view, targets coloured by belief
-(blue = class 0, red = the others; black ring once classified, a cross if classified wrongly),
+(two classes: blue = class 0, red = class 1; more: the most likely class's colour, grey while
+uncertain; black ring once classified, a cross if classified wrongly),
 a tick toward each target's facing direction, targets hidden from the camera drawn hollow.
 """
 
@@ -32,6 +33,20 @@ def visible_targets(state, params: EnvParams) -> np.ndarray:
                                           jnp.asarray(state["active"])))
 
 
+def _belief_colour(belief: np.ndarray) -> tuple:
+    """Two classes: blue (class 0) to red (class 1). More: the colour of the most likely class
+    (matplotlib's tab10), faded to grey while the belief is near uniform."""
+    c = belief.shape[-1]
+    if c == 2:
+        p0 = float(belief[0])
+        return (1.0 - p0, 0.2, p0)
+    from matplotlib import colormaps
+
+    conf = float((np.max(belief) - 1.0 / c) / (1.0 - 1.0 / c))
+    rgb = np.asarray(colormaps["tab10"](int(np.argmax(belief)) % 10)[:3])
+    return tuple(conf * rgb + (1.0 - conf) * 0.6)
+
+
 def draw_top_down(ax, state, params: EnvParams, title: bool = True) -> None:
     """Draw one state (an `EnvState` or a dict of its arrays, unbatched) on a cleared `ax`."""
     s = {k: np.asarray(state[k]) for k in ("drone_pos", "drone_yaw", "target_pos", "target_heading", "target_class",
@@ -52,8 +67,7 @@ def draw_top_down(ax, state, params: EnvParams, title: bool = True) -> None:
     visible = visible_targets(s, params)
     r_draw = max(params.target_radius * 1.5, L / 100)  # readable on a 50 m arena
     for j in np.flatnonzero(s["active"]):
-        p0 = float(s["belief"][j, 0])
-        colour = (1.0 - p0, 0.2, p0)
+        colour = _belief_colour(s["belief"][j])
         ax.add_patch(Circle(tuple(s["target_pos"][j]), r_draw, fill=bool(visible[j]), color=colour,
                             ec="black" if s["classified"][j] else colour, lw=1.5))
         h = s["target_heading"][j]

@@ -39,6 +39,7 @@ from jaxclass.ppo.distill import DistillState, make_distiller
 from jaxclass.ppo.sharding import DATA, data_mesh, place, shard_stage, state_specs, to_host
 from jaxclass.ppo.trainer import TrainState, check_shards
 from jaxclass.sim import EnvParams, reset, step_batch
+from jaxclass.sim.classifier import check_observation_files
 from jaxclass.train_config import TrainConfig, as_train_config, assign_env, assign_net
 
 CHECKPOINT = "checkpoint.npz"
@@ -526,9 +527,13 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as err:
         ap.error(str(err))
     try:
+        check_observation_files(config.env)
+    except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
+        ap.error(str(err))
+    try:
         run(config, out, resume, stop_after=args.stop_after)
     except checkpoint.ArtifactError as err:  # a checkpoint of another configuration
-        print(f"error: --resume: {err}", file=sys.stderr)
+        print(f"error: {'--resume: ' if resume else ''}{err}", file=sys.stderr)
         return 2
     except NonFiniteLoss as err:
         print(f"error: {err}; stopped, the last good checkpoint is kept in {out / CHECKPOINT}", file=sys.stderr)

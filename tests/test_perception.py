@@ -177,3 +177,60 @@ def test_cnn_observation_model_in_the_jitted_step():
         EnvParams(observation_model="cnn", pose_library="x.npz")
     with pytest.raises(ValueError, match=r"EnvParams.num_classes must be in \[2, 10\]"):
         EnvParams(observation_model="cnn", num_classes=12)
+
+
+def test_pose_library_from_the_cnn():
+    from scripts.build_pose_library import build_cnn_library
+
+    p = EnvParams(num_classes=3)
+    lib = build_cnn_library(p, np.array([4.0, 8.0]), np.radians([-10.0, 0.0, 10.0]), np.radians([-180.0, 0.0, 90.0]), 2)
+    probs = lib["probs"]
+    assert probs.shape == (2, 3, 3, 3, 3)
+    np.testing.assert_allclose(probs.sum(-1), 1.0, atol=1e-5)
+    frontal, back, side = probs[:, :, 1], probs[:, :, 0], probs[:, :, 2]
+    for c in range(3):
+        assert np.all(frontal[:, :, c, c] > 0.5)  # the true digit, read from the front
+    np.testing.assert_allclose(back, 1 / 3, atol=1e-6)  # nothing from behind
+    np.testing.assert_allclose(side, 1 / 3, atol=1e-6)  # nor edge-on
+    # wrong readings are replaced by uniform ones: the true class never gets less than 1/C
+    assert np.all(np.einsum("...cc->...c", probs) >= 1 / 3 - 1e-6)
+
+
+def test_evaluate_and_render_with_the_cnn_in_the_loop(tmp_path, capsys):
+    import json
+
+    from jaxclass import evaluate, render
+
+    out = tmp_path / "eval"
+    assert evaluate.main(["--policy", "handcrafted", "--observation-model", "cnn", "--targets", "2", "--episodes", "2",
+                          "--time-s", "5", "--dynamics", "constant_velocity", "--out", str(out)]) == 0
+    assert "num_classes=10, observation_model='cnn'" in capsys.readouterr().out
+    res = json.loads((out / "results.json").read_text())
+    assert res["env"]["observation_model"] == "cnn" and res["env"]["num_classes"] == 10
+    gif = tmp_path / "cnn.gif"
+    assert render.main(["--policy", "handcrafted", "--observation-model", "cnn", "--targets", "3", "--max-steps", "2",
+                        "--out", str(gif)]) == 0
+    assert gif.exists()
+
+
+@pytest.mark.parametrize("cli", ["evaluate", "render", "train"])
+def test_bad_observation_files_exit_2_with_one_line(cli, tmp_path, capsys):
+    from jaxclass import evaluate, render, train
+
+    broken = tmp_path / "broken.npz"
+    broken.write_bytes(b"PK\x03\x04 not really")
+    lib = tmp_path / "lib2.npz"
+    np.savez(lib, probs=np.full((2, 2, 2, 2, 2), 0.5, np.float32), d_grid=np.array([1.0, 2.0]),
+             b_grid=np.array([0.0, 1.0]), o_grid=np.array([0.0, 1.0]))
+    cases = [(["--env", "observation_model=cnn", "--env", f"cnn_weights={broken}"], "not a readable jaxclass file"),
+             (["--env", f"pose_library={broken}"], "not a readable pose library"),
+             (["--env", f"pose_library={lib}", "--env", "num_classes=3"], "has 2 classes, num_classes is 3")]
+    main = {"evaluate": evaluate.main, "render": render.main, "train": train.main}[cli]
+    extra = {"evaluate": ["--policy", "random", "--targets", "1", "--out", str(tmp_path / "e")],
+             "render": ["--policy", "random", "--out", str(tmp_path / "r.gif")],
+             "train": ["--out", str(tmp_path / "t"), "--cpu-devices", "1"]}[cli]
+    for args, needle in cases:
+        with pytest.raises(SystemExit) as e:
+            main(extra + args)
+        err = capsys.readouterr().err
+        assert e.value.code == 2 and needle in err and "Traceback" not in err, err

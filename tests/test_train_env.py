@@ -110,3 +110,23 @@ def test_flat_mlp_is_evaluated_only_at_its_target_count(tmp_path, capsys):
     with pytest.raises(SystemExit) as e:
         evaluate.main(["--policy", str(run), "--targets", "1,2", "--episodes", "2", "--out", str(out)])
     assert e.value.code == 2 and "reads exactly 2 target slots" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("header, needle", [
+    ({"network_config": {"num_heads": 2, "head_dim": 8}}, "this configuration wants"),  # params of another size
+    ({"network_config": {"heads": 2}}, "its recorded settings are not valid: unknown network_config"),
+    ({"env": {"dynamics": "teleport"}}, "its recorded settings are not valid: EnvParams.dynamics must be one of"),
+])
+def test_policy_with_mismatched_settings_exits_2(tmp_path, capsys, header, needle):
+    run = tmp_path / "run"
+    run.mkdir()
+    init, _ = nets.make("attention")
+    params = jax.tree_util.tree_map(lambda x: np.asarray(x)[None], init(jax.random.PRNGKey(0), EnvParams().obs_dim))
+    meta = {"network": "attention", "obs_dim": EnvParams().obs_dim, **header}
+    files.save_tree(run / "policy.npz", params, meta)
+    for main, extra in ((evaluate.main, ["--targets", "1", "--out", str(tmp_path / "e")]),
+                        (render.main, ["--out", str(tmp_path / "r.gif")])):
+        with pytest.raises(SystemExit) as e:
+            main(["--policy", str(run)] + extra)
+        err = capsys.readouterr().err
+        assert e.value.code == 2 and needle in err and "Traceback" not in err, err

@@ -18,6 +18,7 @@ import functools
 import jax
 import jax.numpy as jnp
 
+from jaxclass.files import ArtifactError
 from jaxclass.perception.cnn import cnn_logits, load_cnn
 from jaxclass.perception.crop import render_crops
 from jaxclass.perception.digits import test_images
@@ -28,11 +29,16 @@ from jaxclass.sim.params import EnvParams
 def _model(path: str, crop_px: int, num_classes: int):
     params, config = load_cnn(path)
     if config.crop_px != crop_px:
-        raise ValueError(f"EnvParams.crop_px is {crop_px} but the CNN weights {path or '(shipped)'} read "
+        raise ArtifactError(f"EnvParams.crop_px is {crop_px} but the CNN weights {path or '(shipped)'} read "
                          f"{config.crop_px} px crops")
     if config.num_classes < num_classes:
-        raise ValueError(f"EnvParams.num_classes is {num_classes} but the CNN reads {config.num_classes} classes")
+        raise ArtifactError(f"EnvParams.num_classes is {num_classes} but the CNN reads {config.num_classes} classes")
     return params
+
+
+def check_cnn(params: EnvParams) -> None:
+    """The CNN weights `params` name load and fit its crop size and class count (one-line errors)."""
+    _model(params.cnn_weights, params.crop_px, params.num_classes)
 
 
 def with_observation_model(env: EnvParams, model: str, num_classes: int | None = None) -> EnvParams:

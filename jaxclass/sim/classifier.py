@@ -21,7 +21,8 @@ import jax.numpy as jnp
 from jaxclass.sim.camera import camera_centre, in_image, project
 from jaxclass.sim.occlusion import line_of_sight
 from jaxclass.sim.params import EnvParams
-from jaxclass.sim.pose_library import classify_library
+from jaxclass.files import ArtifactError
+from jaxclass.sim.pose_library import classify_library, load_library
 
 
 @chex.dataclass
@@ -92,6 +93,21 @@ def evidence(trap: Trapezoid, params: EnvParams) -> jnp.ndarray:
     """Evidence e in [0, 1] of each trapezoid (before visibility checks)."""
     e = jnp.minimum(trap.area / params.area_ref_px, 1.0) * jnp.exp(-params.skew_gain * trap.skew)
     return e * jnp.where(trap.fits, 1.0, params.outside_penalty)
+
+
+def check_observation_files(params: EnvParams) -> None:
+    """Load the files the observation model reads (pose library, CNN weights) and check them
+    against `params`, so that a command line fails with one line before compiling anything
+    (`jaxclass.files.ArtifactError`, or ValueError for a class-count or crop-size mismatch)."""
+    if params.pose_library:
+        lib = load_library(params.pose_library)
+        if lib["probs"].shape[-1] != params.num_classes:
+            raise ArtifactError(f"EnvParams.pose_library {params.pose_library} has {lib['probs'].shape[-1]} classes, "
+                                f"num_classes is {params.num_classes}")
+    if params.observation_model == "cnn":
+        from jaxclass.perception.reading import check_cnn
+
+        check_cnn(params)
 
 
 def classify(

@@ -15,10 +15,12 @@ File format (.npz): `probs`, `d_grid`, `b_grid`, `o_grid` (each grid regular, in
 from __future__ import annotations
 
 import functools
+import zipfile
 
 import jax.numpy as jnp
 import numpy as np
 
+from jaxclass.files import ArtifactError
 from jaxclass.sim.camera import camera_centre
 from jaxclass.sim.drone import rotate, wrap_angle
 from jaxclass.sim.occlusion import line_of_sight
@@ -26,12 +28,17 @@ from jaxclass.sim.occlusion import line_of_sight
 
 @functools.lru_cache(maxsize=8)
 def load_library(path: str) -> dict:
-    """Arrays of a library file (loaded once per path and process)."""
-    with np.load(path) as f:
-        lib = {k: np.asarray(f[k], np.float32) for k in ("probs", "d_grid", "b_grid", "o_grid")}
+    """Arrays of a library file (loaded once per path and process); a one-line `ArtifactError`
+    for a missing, unreadable or malformed file (data only: no pickles)."""
+    try:
+        with np.load(path, allow_pickle=False) as f:
+            lib = {k: np.asarray(f[k], np.float32) for k in ("probs", "d_grid", "b_grid", "o_grid")}
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as err:
+        raise ArtifactError(f"EnvParams.pose_library {path}: not a readable pose library ({type(err).__name__}: "
+                            f"{err})") from None
     n = lib["probs"].shape
     if lib["probs"].ndim != 5 or n[3] != n[4] or n[:3] != (len(lib["d_grid"]), len(lib["b_grid"]), len(lib["o_grid"])):
-        raise ValueError(f"{path}: probs must be (n_d, n_b, n_o, C, C) matching the grids, got {n}")
+        raise ArtifactError(f"{path}: probs must be (n_d, n_b, n_o, C, C) matching the grids, got {n}")
     return lib
 
 
@@ -54,7 +61,8 @@ def classify_library(drone_pos, drone_yaw, target_pos, target_heading, target_cl
     lib = load_library(params.pose_library)
     c = params.num_classes
     if lib["probs"].shape[-1] != c:
-        raise ValueError(f"EnvParams.pose_library has {lib['probs'].shape[-1]} classes, num_classes is {c}")
+        raise ArtifactError(f"EnvParams.pose_library {params.pose_library} has {lib['probs'].shape[-1]} classes, "
+                            f"num_classes is {c}")
     d, b, o = relative_pose(drone_pos, drone_yaw, target_pos, target_heading)
     inside = (d >= lib["d_grid"][0]) & (d <= lib["d_grid"][-1])
     i, j, k = _nearest(d, lib["d_grid"]), _nearest(b, lib["b_grid"]), _nearest(o, lib["o_grid"])
