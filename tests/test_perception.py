@@ -122,16 +122,21 @@ def test_digits_split_and_the_simulators_image_count():
     assert sum(x.tobytes() in flat_test for x in train.reshape(-1, 64)) < 10  # (a few duplicate scans exist)
 
 
+@jax.jit
+def _crops_of(images, d, angle_rad, noise):
+    """Crops (N, S, S) of each image on a lone target d m ahead, turned by angle_rad."""
+    p = EnvParams(max_targets=1, observation_model="cnn", num_classes=10)
+    one = lambda img, nz: render_crops(jnp.array([20.0, 25.0]), jnp.asarray(0.0), jnp.array([[20.0 + d, 25.0]]),
+                                       jnp.array([math.pi + angle_rad]), img[None], jnp.ones(1, bool), nz[None], p)[0][0]
+    return jax.vmap(one)(images, noise)
+
+
 def _accuracy(params, d, angle, key):
-    test = digits.test_images()
-    crops = []
-    for c in range(10):
-        for k in range(0, IMAGES_PER_CLASS, 6):
-            crops.append(_render(EnvParams(max_targets=3, observation_model="cnn", num_classes=10), d, angle,
-                                 noise=jax.random.normal(jax.random.fold_in(key, 100 * c + k), (3, 16, 16)),
-                                 image=jnp.asarray(test[c, k]))[0])
-    logits = np.asarray(cnn_logits(params, jnp.asarray(np.stack(crops))))
-    labels = np.repeat(np.arange(10), len(range(0, IMAGES_PER_CLASS, 6)))
+    test = digits.test_images()[:, ::6]  # 10 held-out images per digit
+    images = jnp.asarray(test.reshape(-1, 8, 8))
+    crops = _crops_of(images, d, math.radians(angle), jax.random.normal(key, (images.shape[0], 16, 16)))
+    logits = np.asarray(cnn_logits(params, crops))
+    labels = np.repeat(np.arange(10), test.shape[1])
     return float(np.mean(np.argmax(logits[:, :10], -1) == labels)), float(np.mean(np.argmax(logits, -1) == 10))
 
 
@@ -234,3 +239,18 @@ def test_bad_observation_files_exit_2_with_one_line(cli, tmp_path, capsys):
             main(extra + args)
         err = capsys.readouterr().err
         assert e.value.code == 2 and needle in err and "Traceback" not in err, err
+
+
+def test_the_detector_reads_the_nearest_candidates_only():
+    from jaxclass.sim import StepNoise, transition
+
+    full = EnvParams(max_targets=4, observation_model="cnn", num_classes=10, cnn_max_reads=4)
+    capped = full.replace(cnn_max_reads=2)
+    targets = [{"pos": (24.0 + 2 * i, 25.0 + 3.0 * (i - 1)), "heading": math.pi, "cls": i} for i in range(3)]
+    s = make_state(full, drone_pos=(20.0, 25.0), targets=targets).replace(target_image=jnp.arange(4, dtype=jnp.int32))
+    noise = StepNoise(wrong_u=jnp.ones(4), pixel=jax.random.normal(jax.random.PRNGKey(3), (4, 16, 16)))
+    a = np.asarray(transition(s, jnp.zeros(3), noise, full)[0].measurement)
+    b = np.asarray(transition(s, jnp.zeros(3), noise, capped)[0].measurement)
+    assert np.all(a[:3].max(-1) > 0.5)  # all three frontal targets read with all slots
+    np.testing.assert_allclose(b[:2], a[:2], atol=1e-6)  # the two nearest: the same readings
+    np.testing.assert_allclose(b[2], 0.1, atol=1e-6)  # the third is not read this step

@@ -102,8 +102,14 @@ def test_config_file_with_env_and_a_network_change(tmp_path):
 
 
 def test_flat_mlp_is_evaluated_only_at_its_target_count(tmp_path, capsys):
+    from jaxclass.policies import save_policy
+
     run = tmp_path / "mlp"
-    assert train.main(TINY + ["--network", "mlp", "--net", "max_targets=2", "--out", str(run)]) == 0
+    run.mkdir()
+    config = nets.MLPConfig(max_targets=2)
+    init, _ = nets.make("mlp", config)
+    params = jax.tree_util.tree_map(lambda x: np.asarray(x)[None], init(jax.random.PRNGKey(0), EnvParams().obs_dim))
+    save_policy(run / "policy.npz", "mlp", EnvParams().obs_dim, params, config, EnvParams(max_targets=2))
     out = tmp_path / "eval"
     assert evaluate.main(["--policy", str(run), "--targets", "2", "--episodes", "2", "--time-s", "5",
                           "--out", str(out)]) == 0

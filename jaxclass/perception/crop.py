@@ -74,15 +74,21 @@ def _blur_matrix(sigma: jnp.ndarray, s: int) -> jnp.ndarray:
 
 
 def render_crops(drone_pos, drone_yaw, target_pos, target_heading, digit_images, active, pixel_noise,
-                 params: EnvParams):
-    """Crops (M, S, S) float32 of every target, with `digit_images` (M, 8, 8) ink in [0, 1] and
-    `pixel_noise` (M, S, S) standard normals (or None: no sensor noise); world-frame inputs (m, rad).
+                 params: EnvParams, subjects=None):
+    """Crops (K, S, S) float32 of the targets `subjects` (K,) indices (None: all M), with
+    `digit_images` (M, 8, 8) ink in [0, 1] and `pixel_noise` (M, S, S) standard normals (or None:
+    no sensor noise); world-frame inputs (m, rad). Every active target other than the subject
+    itself can occlude it.
 
-    Returns (crops, info) with info = {"side_px": (M,), "valid": (M,) digit in front of the camera,
-    "plate_visible": (M,) fraction of crop pixels that see the target's own plate unoccluded}.
+    Returns (crops, info) with info = {"side_px": (K,), "valid": (K,) digit in front of the camera,
+    "plate_visible": (K,) fraction of crop pixels that see the target's own plate unoccluded}.
     """
     s = params.crop_px
     m = target_pos.shape[0]
+    subjects = jnp.arange(m) if subjects is None else subjects
+    blockers = target_pos
+    target_pos, target_heading, digit_images = target_pos[subjects], target_heading[subjects], digit_images[subjects]
+    pixel_noise = None if pixel_noise is None else pixel_noise[subjects]
     r, height = params.target_radius, params.target_height
     cam = camera_centre(drone_pos, params)
     right, down, optical = camera_axes(drone_yaw, params)
@@ -111,8 +117,8 @@ def render_crops(drone_pos, drone_yaw, target_pos, target_heading, digit_images,
     # per-pixel occlusion: the segment camera -> plate point against every other active cylinder
     seg = [hx - cam[0], hy - cam[1], hz - cam[2]]
     blocked = _hits(cam[0], cam[1], cam[2], seg[0][..., None], seg[1][..., None], seg[2][..., None],
-                    target_pos[None, None, None, :, 0], target_pos[None, None, None, :, 1], r, height)
-    others = active[None, :] & ~jnp.eye(m, dtype=bool)  # (M, M): [target, blocker]
+                    blockers[None, None, None, :, 0], blockers[None, None, None, :, 1], r, height)
+    others = active[None, :] & (jnp.arange(m)[None, :] != subjects[:, None])  # (K, M): [subject, blocker]
     blocked = jnp.any(blocked & others[:, None, None, :], axis=-1) & on_plate
     value = jnp.where(blocked, PLATE, value)
     inside = (u >= 0) & (u <= params.image_width) & (v >= 0) & (v <= params.image_height)

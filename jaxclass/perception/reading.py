@@ -72,7 +72,14 @@ def classify_cnn(drone_pos, drone_yaw, target_pos, target_heading, target_class,
                  in_view_and_large, params: EnvParams):
     """Readings (M, C) and whether each carried evidence (M,); `in_view_and_large` (M,) is the
     detector's geometric test (centre in the image, plate area >= B_a)."""
+    m, c = target_pos.shape[0], params.num_classes
     images = jnp.asarray(test_images())[target_class, target_image]
-    crops, info = render_crops(drone_pos, drone_yaw, target_pos, target_heading, images, active, pixel_noise, params)
-    detected = active & in_view_and_large & (info["plate_visible"] > 0)
-    return reading_from_probs(cnn_probs(crops, params), detected, params.num_classes)
+    # the detector reads the `cnn_max_reads` nearest candidates (in view, area >= B_a) of this frame
+    candidate = active & in_view_and_large
+    dist2 = jnp.sum((target_pos - drone_pos) ** 2, axis=-1)
+    _, subjects = jax.lax.top_k(jnp.where(candidate, -dist2, -jnp.inf), min(params.cnn_max_reads, m))
+    crops, info = render_crops(drone_pos, drone_yaw, target_pos, target_heading, images, active, pixel_noise, params,
+                               subjects)
+    detected = candidate[subjects] & (info["plate_visible"] > 0)
+    reading, detected = reading_from_probs(cnn_probs(crops, params), detected, c)
+    return (jnp.full((m, c), 1.0 / c).at[subjects].set(reading), jnp.zeros(m, bool).at[subjects].set(detected))

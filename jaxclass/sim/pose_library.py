@@ -9,13 +9,16 @@ snapped to the nearest grid point and the reading looked up; occlusion is ray-ca
   its body-frame position); o: the target's facing relative to the direction target -> drone
   (0 = looking straight at the camera).
 File format (.npz): `probs`, `d_grid`, `b_grid`, `o_grid` (each grid regular, increasing).
-`scripts/build_pose_library.py` builds one from the synthetic model (its `build_library`).
+`scripts/build_pose_library.py` builds one from the synthetic model (its `build_library`) or from
+the CNN observation model (`--source cnn`); the CNN-built one ships as
+`EnvParams(pose_library="jaxclass:perception/cnn_library.npz", num_classes=10)`.
 """
 
 from __future__ import annotations
 
 import functools
 import zipfile
+from pathlib import Path
 
 import jax.numpy as jnp
 import numpy as np
@@ -26,12 +29,23 @@ from jaxclass.sim.drone import rotate, wrap_angle
 from jaxclass.sim.occlusion import line_of_sight
 
 
+PACKAGE_PREFIX = "jaxclass:"  # "jaxclass:perception/cnn_library.npz": a file shipped inside the package
+SHIPPED_CNN_LIBRARY = "jaxclass:perception/cnn_library.npz"  # built from the CNN (docs/perception.md)
+
+
+def resolve_path(path: str) -> str:
+    """A library path as given, or inside the installed package for a `jaxclass:` path."""
+    if path.startswith(PACKAGE_PREFIX):
+        return str(Path(__file__).resolve().parents[1] / path[len(PACKAGE_PREFIX):])
+    return path
+
+
 @functools.lru_cache(maxsize=8)
 def load_library(path: str) -> dict:
     """Arrays of a library file (loaded once per path and process); a one-line `ArtifactError`
     for a missing, unreadable or malformed file (data only: no pickles)."""
     try:
-        with np.load(path, allow_pickle=False) as f:
+        with np.load(resolve_path(path), allow_pickle=False) as f:
             lib = {k: np.asarray(f[k], np.float32) for k in ("probs", "d_grid", "b_grid", "o_grid")}
     except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as err:
         raise ArtifactError(f"EnvParams.pose_library {path}: not a readable pose library ({type(err).__name__}: "
