@@ -29,6 +29,8 @@ def main(argv=None) -> int:
     ap.add_argument("name")
     ap.add_argument("--note", default="")
     ap.add_argument("--command", default="", help="the command that trained it")
+    ap.add_argument("--pose-library", help="record this pose library path instead of the run's (e.g. the shipped copy "
+                                           "jaxclass:perception/cnn_library.npz); its arrays must equal the run's")
     args = ap.parse_args(argv)
     saved, configs, curves = [], [], []
     for run in args.run:
@@ -44,6 +46,18 @@ def main(argv=None) -> int:
     if any(strip(c) != strip(configs[0]) for c in configs) or len({s["network"] for s in saved}) != 1:
         ap.error("the runs differ in more than their seed: not one policy")
     config = dict(configs[0], num_seeds=sum(c["num_seeds"] for c in configs))  # seed: the first run's
+    if args.pose_library is not None:
+        from jaxclass.sim.pose_library import load_library
+
+        old = config.get("env", {}).get("pose_library", "")
+        try:
+            same = old and all(np.array_equal(a, b) for a, b in zip(load_library(old).values(),
+                                                                    load_library(args.pose_library).values()))
+        except ArtifactError as err:
+            ap.error(f"--pose-library: {err}")
+        if not same:
+            ap.error(f"--pose-library {args.pose_library}: not the same library as the run's ({old!r})")
+        config["env"] = dict(config["env"], pose_library=args.pose_library)
     steps_per_update = config["num_envs"] * config["rollout_steps"]
     # runs side by side (one per core) take the longest one's time
     walls = [sum(steps_per_update * c["num_seeds"] / r["steps_per_s"] for r in rows) for c, rows in zip(configs, curves)]

@@ -254,3 +254,15 @@ def test_the_detector_reads_the_nearest_candidates_only():
     assert np.all(a[:3].max(-1) > 0.5)  # all three frontal targets read with all slots
     np.testing.assert_allclose(b[:2], a[:2], atol=1e-6)  # the two nearest: the same readings
     np.testing.assert_allclose(b[2], 0.1, atol=1e-6)  # the third is not read this step
+
+
+def test_temperature_softens_the_reading_and_keeps_the_label():
+    from jaxclass.perception.reading import cnn_probs
+
+    crop, _ = _render(LEVEL.replace(camera_blur_px=1.5), 6.0)
+    p1 = np.asarray(cnn_probs(jnp.asarray(crop)[None], EnvParams(observation_model="cnn", num_classes=10)))[0]
+    p2 = np.asarray(cnn_probs(jnp.asarray(crop)[None], EnvParams(observation_model="cnn", num_classes=10,
+                                                                  cnn_temperature=3.0)))[0]
+    assert np.argmax(p1) == np.argmax(p2) == 3
+    assert p2.max() < p1.max()
+    np.testing.assert_allclose(p2, np.exp(np.log(p1) / 3.0) / np.sum(np.exp(np.log(p1) / 3.0)), rtol=1e-4)

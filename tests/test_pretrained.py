@@ -7,15 +7,17 @@ import numpy as np
 import pytest
 
 from jaxclass import nets, pretrained
-from jaxclass.policies.by_name import policies_by_name
+from jaxclass.policies.by_name import resolve_policies
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
 
 # % of targets classified by the end (100 s) of the fixed episodes below, a little under what each
 # shipped policy reaches today (docs/results.md); a change that breaks a policy or the simulator
 # under it drops below.
-THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "deepsets_distill": 95.0, "lstm": 17.0, "single_target": 92.0}
-# today: attention 99.2, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8
+THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "deepsets_distill": 95.0, "lstm": 17.0, "single_target": 92.0,
+              "attention_cnn": 92.0}
+# today: attention 99.2, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8, attention_cnn 96.7
+# (attention_cnn on the environment it records: the CNN-built pose library, ten classes)
 EPISODES = EnvParams(min_targets=5, max_targets=5)
 
 
@@ -47,8 +49,11 @@ def test_every_shipped_policy_has_a_threshold():
 
 @pytest.mark.parametrize("name", pretrained.available())
 def test_shipped_policy_still_classifies(name):
-    [policy] = policies_by_name(name)[name][:1]
-    s = run_episodes(jax.random.PRNGKey(2026), policy, EPISODES, 24)
+    """On the fixed episodes of the environment it records (its pose library, class count, ...),
+    the defaults where it records none."""
+    [named] = resolve_policies(name)
+    env = EPISODES if named.env is None else named.env.replace(min_targets=5, max_targets=5)
+    s = run_episodes(jax.random.PRNGKey(2026), named.policies[0], env, 24)
     pct = 100.0 * float(np.sum(s["num_classified"]) / np.sum(s["num_targets"]))
     wrong = 100.0 * float(np.sum(s["num_misclassified"]) / np.sum(s["num_targets"]))
     print(f"{name}: {pct:.1f}% classified, {wrong:.1f}% wrong")

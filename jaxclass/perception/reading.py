@@ -64,7 +64,7 @@ def reading_from_probs(probs: jnp.ndarray, detected: jnp.ndarray, num_classes: i
 def cnn_probs(crops: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
     """Softmax (M, C + 1) of the CNN over the episode's C digits and "no digit", for crops (M, S, S)."""
     weights = _model(params.cnn_weights, params.crop_px, params.num_classes)
-    logits = cnn_logits(weights, crops)
+    logits = cnn_logits(weights, crops) / params.cnn_temperature
     return jax.nn.softmax(jnp.concatenate([logits[..., :params.num_classes], logits[..., -1:]], -1), axis=-1)
 
 

@@ -89,6 +89,7 @@ class EnvParams:
     sensor_noise: float = 0.5  # std of the sensor noise per image pixel (ink contrast = 1)
     cnn_weights: str = ""  # path of the CNN's weights (.npz); "" = the shipped ones
     cnn_max_reads: int = 8  # targets read per step, the nearest detectable ones (a cap on the CNN's work)
+    cnn_temperature: float = 1.0  # softmax temperature of the CNN's logits (1: its raw scores, the paper's rule)
 
     # --- domain randomisation on reset (paper §V-C) -------------------------------------------
     randomize_beliefs: bool = False  # random initial beliefs below b_max (for training)
@@ -144,6 +145,7 @@ class EnvParams:
             check_int(self, "num_classes", 2, NUM_DIGITS)
         check_int(self, "crop_px", 4, 128)
         check_int(self, "cnn_max_reads", 1, 1000)
+        check_float(self, "cnn_temperature", 0.0, 1000.0, open_lo=True)
         check_float(self, "camera_blur_px", 0.0, 100.0)
         check_float(self, "sensor_noise", 0.0, 100.0)
         if not isinstance(self.cnn_weights, str):
