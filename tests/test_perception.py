@@ -24,6 +24,9 @@ LEVEL = EnvParams(max_targets=3, observation_model="cnn", num_classes=10, drone_
 DIGIT = jnp.asarray(digits.test_images()[3, 0])
 
 
+_jit_render = jax.jit(render_crops)  # EnvParams is static (a pytree without leaves)
+
+
 def _render(params, d=6.0, angle_deg=0.0, others=(), noise=None, image=DIGIT):
     """One target at distance d straight ahead of a drone at (20, 25) looking along +x, turned by
     `angle_deg` from facing the camera; `others`: positions of more targets (blockers)."""
@@ -37,8 +40,8 @@ def _render(params, d=6.0, angle_deg=0.0, others=(), noise=None, image=DIGIT):
     heading = np.zeros(m, np.float32)
     heading[0] = math.pi + math.radians(angle_deg)
     images = jnp.broadcast_to(image, (m, 8, 8))
-    crops, info = render_crops(jnp.array([20.0, 25.0]), jnp.asarray(0.0), jnp.asarray(pos), jnp.asarray(heading),
-                               images, jnp.asarray(active), noise, params)
+    crops, info = _jit_render(jnp.array([20.0, 25.0]), jnp.asarray(0.0), jnp.asarray(pos), jnp.asarray(heading),
+                              images, jnp.asarray(active), noise, params)
     return np.asarray(crops[0]), {k: np.asarray(v)[0] for k, v in info.items()}
 
 
@@ -105,9 +108,9 @@ def test_noise_and_blur_grow_with_distance():
 def test_never_nan_for_any_pose(dx, dy, yaw, tx, ty, heading, pitch):
     p = EnvParams(max_targets=2, observation_model="cnn", camera_pitch=pitch)
     pos = jnp.array([[tx, ty], [dx, dy]])  # the second target may sit right under the camera
-    crops, info = render_crops(jnp.array([dx, dy]), jnp.asarray(yaw), pos, jnp.array([heading, 0.0]),
-                               jnp.broadcast_to(DIGIT, (2, 8, 8)), jnp.ones(2, bool),
-                               jnp.ones((2, p.crop_px, p.crop_px)), p)
+    crops, info = _jit_render(jnp.array([dx, dy]), jnp.asarray(yaw), pos, jnp.array([heading, 0.0]),
+                              jnp.broadcast_to(DIGIT, (2, 8, 8)), jnp.ones(2, bool),
+                              jnp.ones((2, p.crop_px, p.crop_px)), p)
     assert np.all(np.isfinite(np.asarray(crops)))
     assert all(np.all(np.isfinite(np.asarray(v))) for v in info.values())
 
@@ -249,8 +252,9 @@ def test_the_detector_reads_the_nearest_candidates_only():
     targets = [{"pos": (24.0 + 2 * i, 25.0 + 3.0 * (i - 1)), "heading": math.pi, "cls": i} for i in range(3)]
     s = make_state(full, drone_pos=(20.0, 25.0), targets=targets).replace(target_image=jnp.arange(4, dtype=jnp.int32))
     noise = StepNoise(wrong_u=jnp.ones(4), pixel=jax.random.normal(jax.random.PRNGKey(3), (4, 16, 16)))
-    a = np.asarray(transition(s, jnp.zeros(3), noise, full)[0].measurement)
-    b = np.asarray(transition(s, jnp.zeros(3), noise, capped)[0].measurement)
+    jt = jax.jit(transition)
+    a = np.asarray(jt(s, jnp.zeros(3), noise, full)[0].measurement)
+    b = np.asarray(jt(s, jnp.zeros(3), noise, capped)[0].measurement)
     assert np.all(a[:3].max(-1) > 0.5)  # all three frontal targets read with all slots
     np.testing.assert_allclose(b[:2], a[:2], atol=1e-6)  # the two nearest: the same readings
     np.testing.assert_allclose(b[2], 0.1, atol=1e-6)  # the third is not read this step

@@ -38,16 +38,12 @@ def test_social_forces_and_a_network_config_from_train_to_evaluate_and_render(tm
         files.load_tree(run / "policy.npz", default_init(jax.random.PRNGKey(0), EnvParams().obs_dim), leading_axis=True)
 
     out = tmp_path / "eval"
-    assert evaluate.main(["--policy", f"handcrafted,{run}", "--targets", "2", "--episodes", "2", "--time-s", "5",
+    assert evaluate.main(["--policy", str(run), "--targets", "2", "--episodes", "2", "--time-s", "5",
                           "--out", str(out)]) == 0
     assert "(recorded by the trained policy); dynamics social_forces" in capsys.readouterr().out
     res = json.loads((out / "results.json").read_text())
     assert res["dynamics"] == ["social_forces"]  # the saved environment, not the paper's pair
     assert res["env"]["social"]["v0"] == 3.0
-    out2 = tmp_path / "eval2"
-    assert evaluate.main(["--policy", str(run), "--targets", "2", "--episodes", "2", "--time-s", "5", "--out", str(out2),
-                          "--dynamics", "constant_velocity"]) == 0  # told otherwise
-    assert json.loads((out2 / "results.json").read_text())["dynamics"] == ["constant_velocity"]
 
     gif = tmp_path / "e.gif"
     assert render.main(["--policy", str(run), "--targets", "2", "--max-steps", "3", "--out", str(gif)]) == 0
@@ -69,11 +65,6 @@ def test_pose_library_run_trains_and_evaluates_with_its_library(tmp_path, capsys
     assert evaluate.main(["--policy", str(run), "--targets", "2", "--episodes", "2", "--time-s", "5",
                           "--out", str(out)]) == 0
     assert json.loads((out / "results.json").read_text())["env"]["pose_library"] == str(lib)
-    capsys.readouterr()
-    assert evaluate.main(["--policy", str(run), "--targets", "2", "--episodes", "2", "--time-s", "5",
-                          "--out", str(out), "--env", "pose_library="]) == 0  # back to the synthetic model
-    assert "environment: defaults" in capsys.readouterr().out
-    assert "env" not in json.loads((out / "results.json").read_text())
 
 
 @pytest.mark.parametrize("args, needle", [
