@@ -19,4 +19,6 @@ $PY benchmarks/nets_throughput.py --nets attention,deepsets --seconds 1
 # one process (several processes on one GPU would share its memory); 6 updates at the paper batch
 $PY benchmarks/train_throughput.py --updates 6 --updates-per-chunk 2 --processes 1 --split
 $PY benchmarks/mpc_benchmark.py --repeats 20
+# the CNN in the loop against the synthetic model (docs/perception.md)
+$PY benchmarks/perception_throughput.py --envs 1024,4096 --targets 12,40 --seconds 1
 echo "device check done in $(( $(date +%s) - t0 )) s"
