@@ -33,11 +33,9 @@ import numpy as np
 
 from jaxclass import settings
 from jaxclass.files import ArtifactError
-from jaxclass.perception.reading import with_observation_model
-from jaxclass.policies.by_name import PolicySpecError, resolve_policies, training_env
+from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
-from jaxclass.sim.classifier import check_observation_files
 
 PAPER_DYNAMICS = "constant_velocity,social_forces"  # paper §VI-C/D: the training dynamics and an unseen one
 
@@ -227,17 +225,10 @@ def main(argv: list[str] | None = None) -> int:
         if not named:
             raise UsageError("--policy: give at least one policy")
         targets = _ints(args.targets)
-        trained_env = training_env(named, log=print)
-        env = trained_env or EnvParams()
         try:
-            for text in args.env:
-                env = settings.assign(env, text, "--env")
-            if args.observation_model is not None:
-                given = any(t.startswith("num_classes=") for t in args.env)
-                env = with_observation_model(env, args.observation_model, env.num_classes if given else None)
-        except ValueError as err:
+            env, trained_env = command_line_env(named, args.env, args.observation_model, log=print)
+        except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
             raise UsageError(str(err))
-        check_observation_files(env)
         dynamics = [d for d in (args.dynamics or (env.dynamics if trained_env else PAPER_DYNAMICS)).split(",") if d]
         drone = env.drone_model if args.drone is None else ("quadrotor" if args.drone == "mpc" else "first_order")
         for p in named:

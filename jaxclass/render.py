@@ -17,13 +17,10 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from jaxclass import settings
 from jaxclass.files import ArtifactError
-from jaxclass.policies.by_name import PolicySpecError, resolve_policies, training_env
+from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
 from jaxclass.policies.sequential import as_stateful
 from jaxclass.sim import EnvParams, reset, step_no_reset
-from jaxclass.perception.reading import with_observation_model
-from jaxclass.sim.classifier import check_observation_files
 from jaxclass.top_down import draw_top_down
 
 
@@ -119,19 +116,13 @@ def main(argv: list[str] | None = None) -> int:
             raise UsageError("--policy: give exactly one policy")
         policy = named[0].policies[0]
         try:
-            params = training_env(named) or EnvParams()
-            for text in args.env:
-                params = settings.assign(params, text, "--env")
+            params, _ = command_line_env(named, args.env, args.observation_model)
             changes = {"min_targets": args.targets, "max_targets": args.targets, "max_steps": args.max_steps}
             if args.dynamics is not None:
                 changes["dynamics"] = args.dynamics
-            if args.observation_model is not None:
-                given = any(t.startswith("num_classes=") for t in args.env)
-                params = with_observation_model(params, args.observation_model, params.num_classes if given else None)
             if args.drone is not None:
                 changes["drone_model"] = "quadrotor" if args.drone == "mpc" else "first_order"
             params = params.replace(**changes)
-            check_observation_files(params)
         except ValueError as err:
             raise UsageError(str(err))
         states = episode_states(policy, params, args.seed)

@@ -8,12 +8,14 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from jaxclass import pretrained
+from jaxclass import pretrained, settings
 from jaxclass.files import ArtifactError
 from jaxclass.policies.handcrafted import handcrafted, random_policy
 from jaxclass.policies.networks import load_policy, load_shipped, teacher_policy
 from jaxclass.policies.planner import planner
+from jaxclass.perception.reading import with_observation_model
 from jaxclass.sim import EnvParams
+from jaxclass.sim.classifier import check_observation_files
 
 POLICY_FILE = "policy.npz"  # in a run folder of python -m jaxclass.train
 BUILTIN = {"random": random_policy, "handcrafted": handcrafted, "planner": planner}
@@ -84,3 +86,20 @@ def training_env(named: list[NamedPolicy], log=None) -> EnvParams | None:
         log(f"note: {', '.join(others)} trained on another environment than {name}; using {name}'s "
             f"(override with --env FIELD=VALUE)")
     return env.replace(randomize_beliefs=False)
+
+
+def command_line_env(named: list[NamedPolicy], env_texts: list[str], observation_model: str | None = None,
+                     log=None) -> tuple[EnvParams, bool]:
+    """The environment `evaluate` and `render` run: the trained policies' recorded one (or the
+    defaults), then each `--env FIELD=VALUE`, then `--observation-model` (ten digit classes for the
+    CNN unless `--env num_classes=...` was given); its pose library or CNN weights are loaded and
+    checked. Returns (env, whether it came from a policy's record); ValueErrors name the flag."""
+    recorded = training_env(named, log)
+    env = recorded or EnvParams()
+    for text in env_texts:
+        env = settings.assign(env, text, "--env")
+    if observation_model is not None:
+        given = any(t.startswith("num_classes=") for t in env_texts)
+        env = with_observation_model(env, observation_model, env.num_classes if given else None)
+    check_observation_files(env)
+    return env, recorded is not None
