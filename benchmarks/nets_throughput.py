@@ -7,9 +7,12 @@
 (b) samples/s of the batched forward pass and of forward+backward (gradient of a scalar of all
     outputs) for 12 targets at batch 256 and 4096, with the GFLOP/s achieved (FLOPs from XLA's
     cost analysis of the compiled program) beside a 2048 x 2048 float32 matrix product measured in
-    the same run. `attention-autodiff` is the attention policy with its hand-written backward
-    passes (layer norm, attention) replaced by autodiff of the same formulas: the formulation
-    before them, timed beside it. Writes `benchmarks/results/nets_throughput-<backend>.json`.
+    the same run. Batches go through `jaxclass.ppo.batch_apply`, the form the learner
+    differentiates: for `attention` its batched form with one hand-written backward pass
+    (`nets/attention_batched.py`). Timed beside it, the same policy in its two earlier forms:
+    `attention-vmap` (`jax.vmap` of the per-observation policy, hand-written backward passes for
+    layer norm and attention only) and `attention-autodiff` (`jax.vmap`, autodiff throughout).
+    Writes `benchmarks/results/nets_throughput-<backend>.json`.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine  # noqa: E402
 from jaxclass import nets  # noqa: E402
 from jaxclass.features import CLASSIFIED, NUM_FEATURES  # noqa: E402
+from jaxclass.ppo.batch_apply import batch_apply  # noqa: E402
 
 D_IN = NUM_FEATURES
 
@@ -75,7 +79,7 @@ def latency_ms(apply, params, m: int, repeats: int = 300) -> float:
 
 def throughput(apply, params, batch: int, m: int, seconds: float) -> dict:
     f, mask = observations(jax.random.PRNGKey(3), batch, m)
-    fwd = jax.vmap(apply, in_axes=(None, 0, 0))
+    fwd = batch_apply(apply)
 
     def loss(p, f, mask):  # inputs as arguments, not constants XLA would fold
         mean, log_std, value = fwd(p, f, mask)
@@ -97,11 +101,13 @@ def matmul_gflops(seconds: float, n: int = 2048) -> float:
 
 
 def make(name: str):
-    """(init, apply) of a network, or of the attention policy differentiated by autodiff."""
-    if name != "attention-autodiff":
+    """(init, apply) of a network, or of the attention policy in an earlier form (module docstring)."""
+    if name not in ("attention-vmap", "attention-autodiff"):
         return nets.make(name)
     init, apply = nets.make("attention")
-    return init, _patched(apply)
+    if name == "attention-autodiff":
+        return init, _patched(apply)
+    return init, lambda *args: apply(*args)  # no `batched` attribute: batched by jax.vmap
 
 
 def _patched(apply):
@@ -141,7 +147,8 @@ def main(argv: list[str] | None = None) -> int:
     print(lines[-1])
     rows = []
     if "attention" in names:
-        names.insert(names.index("attention") + 1, "attention-autodiff")
+        i = names.index("attention") + 1
+        names[i:i] = ["attention-vmap", "attention-autodiff"]
     for name in names:
         init, apply = make(name)
         params = init(jax.random.PRNGKey(0), D_IN)

@@ -14,6 +14,7 @@ import jax
 import jax.numpy as jnp
 
 from jaxclass.nets.attention import multi_head_attention
+from jaxclass.nets.attention_batched import attention_batch
 from jaxclass.nets.blocks import init_ln_res_ln, ln_res_ln
 from jaxclass.nets.config_checks import check_dims
 from jaxclass.nets.heads import apply_heads, init_heads
@@ -77,4 +78,9 @@ def make_attention(config: AttentionConfig):
         e2 = pma(params["pma"], e1, mask, config.num_heads)
         return apply_heads(params["heads"], e2, config.log_std_min, config.log_std_max)
 
+    def batched(params: dict, features: jnp.ndarray, mask: jnp.ndarray):
+        """`apply` over a batch (features (B, M, d_in), mask (B, M)), one hand-written backward pass."""
+        return attention_batch(params, features, mask, config.num_heads, config.log_std_min, config.log_std_max)
+
+    apply.batched = batched
     return init, apply

@@ -18,7 +18,8 @@ def init_layer_norm(d: int) -> dict:
     return {"scale": jnp.ones((d,), jnp.float32), "bias": jnp.zeros((d,), jnp.float32)}
 
 
-def _normalise(x, eps):
+def normalise(x, eps):
+    """(x^, rstd): x centred and scaled to unit variance over the last axis, and 1/sqrt(var + eps)."""
     c = x - jnp.mean(x, axis=-1, keepdims=True)
     rstd = jax.lax.rsqrt(jnp.mean(jnp.square(c), axis=-1, keepdims=True) + eps)
     return c * rstd, rstd
@@ -26,11 +27,11 @@ def _normalise(x, eps):
 
 @functools.partial(jax.custom_vjp, nondiff_argnums=(3,))
 def _layer_norm(x, scale, bias, eps):
-    return _normalise(x, eps)[0] * scale + bias
+    return normalise(x, eps)[0] * scale + bias
 
 
 def _fwd(x, scale, bias, eps):
-    xhat, rstd = _normalise(x, eps)
+    xhat, rstd = normalise(x, eps)
     return xhat * scale + bias, (xhat, rstd, scale)
 
 
@@ -52,4 +53,4 @@ def layer_norm(params: dict, x: jnp.ndarray, eps: float = 1e-5) -> jnp.ndarray:
 
 def layer_norm_autodiff(params: dict, x: jnp.ndarray, eps: float = 1e-5) -> jnp.ndarray:
     """The same function differentiated by autodiff (the reference the benchmark times beside)."""
-    return _normalise(x, eps)[0] * params["scale"] + params["bias"]
+    return normalise(x, eps)[0] * params["scale"] + params["bias"]

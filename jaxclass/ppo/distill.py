@@ -29,6 +29,7 @@ import jax.numpy as jnp
 import optax
 
 from jaxclass.ppo import distribution as dist
+from jaxclass.ppo.batch_apply import batch_apply
 from jaxclass.ppo.config import PPOConfig
 from jaxclass.ppo.sharding import local_key, pmean, psum, rollout_keys
 from jaxclass.ppo.trainer import EPISODE_KEYS, bootstrap_gae, check_shards, minibatch_epochs
@@ -57,7 +58,7 @@ class Distiller:
 
 
 def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
-    mean, log_std, value = jax.vmap(apply, in_axes=(None, 0, 0))(params, batch["features"], batch["mask"])
+    mean, log_std, value = batch_apply(apply)(params, batch["features"], batch["mask"])
     bc = jnp.mean(jnp.sum(jnp.square(mean - batch["label"]), axis=-1))
     nll = -jnp.mean(dist.log_prob(batch["label"], jax.lax.stop_gradient(mean), log_std))
     vf = jnp.mean(jnp.minimum(jnp.square(value - batch["target"]), vf_clip))
@@ -75,7 +76,7 @@ def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: C
     n, t_len = config.num_envs // num_shards, config.rollout_steps
     optimizer = optax.chain(optax.clip_by_global_norm(config.max_grad_norm),
                             optax.adam(config.distill_learning_rate, eps=1e-5))
-    v_apply = jax.vmap(apply, in_axes=(None, 0, 0))
+    v_apply = batch_apply(apply)
     v_teacher_init = jax.vmap(teacher_init, in_axes=(0, 0, None))
     v_teacher_act = jax.vmap(teacher_act, in_axes=(0, 0, 0, None, 0))
     beta_steps = 0.5 * config.distill_steps  # teacher share 1 -> 0 over the first half

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import chex
-import jax
 import jax.numpy as jnp
 
 from jaxclass.ppo import distribution as dist
+from jaxclass.ppo.batch_apply import batch_apply
 from jaxclass.ppo.sharding import pmean
 
 
@@ -32,7 +32,7 @@ def ppo_loss(params, apply, batch: Batch, kl_coef, clip_eps: float, vf_coef: flo
     parallel along `axis_name`). The value loss is RLlib's: the squared error
     clamped at `vf_clip` (a bound on each sample's loss, not on the value change).
     """
-    mean, log_std, value = jax.vmap(apply, in_axes=(None, 0, 0))(params, batch.features, batch.mask)
+    mean, log_std, value = batch_apply(apply)(params, batch.features, batch.mask)
     logp = dist.log_prob(batch.action, mean, log_std)
     ratio = jnp.exp(logp - batch.log_prob)
     if axis_name is None:

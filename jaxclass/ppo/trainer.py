@@ -20,6 +20,7 @@ import jax.numpy as jnp
 import optax
 
 from jaxclass.ppo import distribution as dist
+from jaxclass.ppo.batch_apply import batch_apply
 from jaxclass.ppo.config import PPOConfig
 from jaxclass.ppo.gae import gae
 from jaxclass.ppo.kl_coef import update_kl_coef
@@ -118,7 +119,7 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
     check_shards(config, num_shards)
     n, t_len = config.num_envs // num_shards, config.rollout_steps
     optimizer = make_optimizer(config)
-    v_apply = jax.vmap(apply, in_axes=(None, 0, 0))
+    v_apply = batch_apply(apply)
 
     def init(key, params=None, opt_state=None, kl_coef=None, update=0, env_steps=0) -> TrainState:
         k_net, k_env, k_run = jax.random.split(key, 3)

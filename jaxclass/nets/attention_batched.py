@@ -1,0 +1,164 @@
+"""The attention policy (paper eqs. 3-4) over a whole batch, with one hand-written backward pass.
+
+`attention_batch(params, features (B, M, d_in), mask (B, M), num_heads, log_std_min,
+log_std_max) -> (mean (B, 3), log_std (B, 3), value (B,))` computes exactly what
+`jax.vmap` of the per-observation `apply` computes (tests compare values and gradients, fully
+masked observations included), but as one function of the batch: the Q, K and V projections
+are one matrix product, the three heads another, and the backward pass is written out layer by
+layer (the formulas of `nets/layer_norm.py` and `nets/attention.py`, plus linear layers:
+dW = x^T dy summed over batch and targets in one product, dx = dy W^T). Autodiff through
+`vmap` leaves XLA:CPU many layout copies and small reductions; this form cut the attention
+policy's forward+backward time by about a quarter on a 2-core CPU (benchmarks/nets_throughput.py,
+docs/nets.md). The learner uses it through `apply.batched` (`jaxclass.ppo.batch_apply`).
+
+The gradient of the clipped log-std is passed where the raw value lies inside
+[log_std_min, log_std_max] (autodiff of `jnp.clip` gives 1/2 exactly at a bound, a set of
+measure zero). The gradient with respect to the features is returned as zero: the learner
+never differentiates its observations.
+"""
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass.nets.layer_norm import normalise
+
+
+def _norm_bwd(g, xhat, rstd):
+    """Layer norm's input cotangent from g = dy * scale (nets/layer_norm.py)."""
+    return rstd * (g - jnp.mean(g, axis=-1, keepdims=True) - xhat * jnp.mean(g * xhat, axis=-1, keepdims=True))
+
+
+def _softmax(logits, m):
+    """Softmax over the last axis where m; all zero where no entry is unmasked."""
+    logits = jnp.where(m, logits, -1e9)
+    w = jnp.exp(logits - jnp.max(logits, axis=-1, keepdims=True)) * m
+    return w / jnp.maximum(jnp.sum(w, axis=-1, keepdims=True), 1e-30)
+
+
+def _softmax_bwd(dw, w, s):
+    """Cotangent of the logits (times scale s) from the weights' cotangent dw."""
+    return w * (dw - jnp.sum(dw * w, axis=-1, keepdims=True)) * s
+
+
+def _sum_lead(x):
+    """Sum over every axis but the last."""
+    return jnp.sum(x, axis=tuple(range(x.ndim - 1)))
+
+
+def _weight_grad(x, dy):
+    """x (..., i), dy (..., o) -> (i, o) = sum over all leading axes of x^T dy: one product."""
+    lead = tuple(range(x.ndim - 1))
+    return jax.lax.dot_general(x, dy, ((lead, lead), ((), ())))
+
+
+def _ln_res_ln(p, x):
+    """LN(Res(LN(x))), Res(x) = x + ReLU(F(x)) (nets/blocks.py), with what its backward needs."""
+    xh1, r1 = normalise(x, 1e-5)
+    x1 = xh1 * p["ln_in"]["scale"] + p["ln_in"]["bias"]
+    z = x1 @ p["res"]["w"] + p["res"]["b"]
+    xh2, r2 = normalise(x1 + jax.nn.relu(z), 1e-5)
+    return xh2 * p["ln_out"]["scale"] + p["ln_out"]["bias"], (xh1, r1, x1, z, xh2, r2)
+
+
+def _ln_res_ln_bwd(p, saved, dy):
+    """(grads of the block's parameters, cotangent of its input)."""
+    xh1, r1, x1, z, xh2, r2 = saved
+    dr = _norm_bwd(dy * p["ln_out"]["scale"], xh2, r2)
+    dz = jnp.where(z > 0, dr, 0.0)
+    dx1 = dr + dz @ p["res"]["w"].T
+    dx = _norm_bwd(dx1 * p["ln_in"]["scale"], xh1, r1)
+    grads = {"ln_in": {"scale": _sum_lead(dx1 * xh1), "bias": _sum_lead(dx1)},
+             "res": {"w": _weight_grad(x1, dz), "b": _sum_lead(dz)},
+             "ln_out": {"scale": _sum_lead(dy * xh2), "bias": _sum_lead(dy)}}
+    return grads, dx
+
+
+def _forward(params, features, mask, num_heads, log_std_min, log_std_max):
+    b, m, _ = features.shape
+    sab, pma, heads = params["sab"], params["pma"], params["heads"]
+    d = sab["q"]["w"].shape[1]
+    dh = d // num_heads
+    s = 1.0 / jnp.sqrt(jnp.float32(dh))
+    # SAB (eq. 3): e~_i = q_i + sum_j lambda_ij v_j per head, then LN(Res(LN)); padded rows zero
+    w_qkv = jnp.concatenate([sab["q"]["w"], sab["k"]["w"], sab["v"]["w"]], axis=1)
+    b_qkv = jnp.concatenate([sab["q"]["b"], sab["k"]["b"], sab["v"]["b"]])
+    qkv = features @ w_qkv + b_qkv
+    q, k, v = (qkv[..., i * d:(i + 1) * d].reshape(b, m, num_heads, dh) for i in range(3))
+    w1 = _softmax(jnp.einsum("bqhd,bkhd->bhqk", q, k) * s, mask[:, None, None, :])
+    x, block1 = _ln_res_ln(sab["out"], (q + jnp.einsum("bhqk,bkhd->bqhd", w1, v)).reshape(b, m, d))
+    e1 = jnp.where(mask[..., None], x, 0.0)
+    # PMA (eq. 4): query W_q^h v_s^h, keys and values affine maps of e1, then LN(Res(LN))
+    seed = pma["seed"]
+    qs = jnp.einsum("hd,hde->he", seed, pma["q"])
+    w_kv = jnp.concatenate([pma["k"]["w"], pma["v"]["w"]], axis=1)
+    kv = e1 @ w_kv + jnp.concatenate([pma["k"]["b"], pma["v"]["b"]])
+    k2, v2 = kv[..., :d].reshape(b, m, num_heads, dh), kv[..., d:].reshape(b, m, num_heads, dh)
+    w2 = _softmax(jnp.einsum("he,bkhe->bhk", qs, k2) * s, mask[:, None, :])
+    e2, block2 = _ln_res_ln(pma["out"], (seed[None] + jnp.einsum("bhk,bkhe->bhe", w2, v2)).reshape(b, d))
+    # heads: mean, log-std, value in one product
+    w_h = jnp.concatenate([heads["mean"]["w"], heads["log_std"]["w"], heads["value"]["w"]], axis=1)
+    out = e2 @ w_h + jnp.concatenate([heads["mean"]["b"], heads["log_std"]["b"], heads["value"]["b"]])
+    ls_raw = out[:, 3:6]
+    saved = (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw)
+    return (out[:, :3], jnp.clip(ls_raw, log_std_min, log_std_max), out[:, 6]), saved
+
+
+@functools.partial(jax.custom_vjp, nondiff_argnums=(3, 4, 5))
+def attention_batch(params, features, mask, num_heads: int, log_std_min: float, log_std_max: float):
+    """The attention policy over a batch: (mean (B, 3), log_std (B, 3), value (B,))."""
+    return _forward(params, features, mask, num_heads, log_std_min, log_std_max)[0]
+
+
+def _fwd(params, features, mask, num_heads, log_std_min, log_std_max):
+    out, saved = _forward(params, features, mask, num_heads, log_std_min, log_std_max)
+    return out, (params, saved)
+
+
+def _bwd(num_heads, log_std_min, log_std_max, res, cotangents):
+    params, (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw) = res
+    d_mean, d_log_std, d_value = cotangents
+    b, m, _ = features.shape
+    sab, pma, heads = params["sab"], params["pma"], params["heads"]
+    d = sab["q"]["w"].shape[1]
+    dh = d // num_heads
+    s = 1.0 / jnp.sqrt(jnp.float32(dh))
+    # heads
+    d_ls = jnp.where((ls_raw >= log_std_min) & (ls_raw <= log_std_max), d_log_std, 0.0)
+    d_out = jnp.concatenate([d_mean, d_ls, d_value[:, None]], axis=1)  # (B, 7)
+    w_h = jnp.concatenate([heads["mean"]["w"], heads["log_std"]["w"], heads["value"]["w"]], axis=1)
+    dw_h, db_h = e2.T @ d_out, jnp.sum(d_out, axis=0)
+    g_heads = {name: {"w": dw_h[:, sl], "b": db_h[sl]}
+               for name, sl in (("mean", slice(0, 3)), ("log_std", slice(3, 6)), ("value", slice(6, 7)))}
+    # PMA
+    g_pma_out, dp = _ln_res_ln_bwd(pma["out"], block2, d_out @ w_h.T)
+    dp = dp.reshape(b, num_heads, dh)
+    dl2 = _softmax_bwd(jnp.einsum("bhe,bkhe->bhk", dp, v2), w2, s)
+    dv2 = jnp.einsum("bhk,bhe->bkhe", w2, dp)
+    dk2 = jnp.einsum("bhk,he->bkhe", dl2, qs)
+    dqs = jnp.einsum("bhk,bkhe->he", dl2, k2)
+    d_kv = jnp.concatenate([dk2.reshape(b, m, d), dv2.reshape(b, m, d)], axis=-1)
+    dw_kv, db_kv = _weight_grad(e1, d_kv), _sum_lead(d_kv)
+    w_kv = jnp.concatenate([pma["k"]["w"], pma["v"]["w"]], axis=1)
+    g_pma = {"seed": jnp.sum(dp, axis=0) + jnp.einsum("he,hde->hd", dqs, pma["q"]),
+             "q": jnp.einsum("hd,he->hde", pma["seed"], dqs),
+             "k": {"w": dw_kv[:, :d], "b": db_kv[:d]}, "v": {"w": dw_kv[:, d:], "b": db_kv[d:]},
+             "out": g_pma_out}
+    # SAB
+    g_sab_out, de = _ln_res_ln_bwd(sab["out"], block1, jnp.where(mask[..., None], d_kv @ w_kv.T, 0.0))
+    de = de.reshape(b, m, num_heads, dh)
+    dl1 = _softmax_bwd(jnp.einsum("bqhd,bkhd->bhqk", de, v), w1, s)
+    dq = de + jnp.einsum("bhqk,bkhd->bqhd", dl1, k)
+    dk = jnp.einsum("bhqk,bqhd->bkhd", dl1, q)
+    dv = jnp.einsum("bhqk,bqhd->bkhd", w1, de)
+    d_qkv = jnp.concatenate([dq.reshape(b, m, d), dk.reshape(b, m, d), dv.reshape(b, m, d)], axis=-1)
+    dw_qkv, db_qkv = _weight_grad(features, d_qkv), _sum_lead(d_qkv)
+    g_sab = {name: {"w": dw_qkv[:, i * d:(i + 1) * d], "b": db_qkv[i * d:(i + 1) * d]}
+             for i, name in enumerate("qkv")}
+    g_sab["out"] = g_sab_out
+    return {"sab": g_sab, "pma": g_pma, "heads": g_heads}, jnp.zeros_like(features), None
+
+
+attention_batch.defvjp(_fwd, _bwd)
