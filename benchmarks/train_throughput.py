@@ -9,10 +9,12 @@ Runs the CLI users run (`python -m jaxclass.train --preset paper --phases STEPS:
   cli-1device   one process, one XLA device on all cores (`--cpu-devices 1`: XLA's own threads);
   cli-default   the CLI's default: one process, one XLA CPU device per core (`--cpu-devices auto`);
   cli-Nproc     `--local-processes N`, N = the number of cores (jax.distributed over Gloo);
-and times the compiled chunk that the default CLI runs (`jaxclass.train.build`, imported, not
-rebuilt, on the same devices) in this process, to check that the CLI's progress line reports
-what its program does (they should agree within 10%). A CLI figure is the rate its last progress line prints (steps since the end
-of the first chunk, so compilation is excluded; checkpoints and metrics included). `--split`
+and, right after cli-default, times the compiled chunk that the default CLI runs
+(`jaxclass.train.build`, imported, not rebuilt, on the same devices, as many chunks as the CLI
+run times, total steps over total time) in this process, to check that the CLI's progress line
+reports what its program does (they should agree within 10%). A CLI figure is the rate its last
+progress line prints (steps since the end of the first chunk, so compilation is excluded;
+checkpoints and metrics included). `--split`
 adds the share of environment, inference and update time in one update (`jaxclass.ppo.make_trainer`
 parts, same config). Writes `benchmarks/results/train_throughput-<backend>.json` and `.txt`.
 """
@@ -46,8 +48,10 @@ def cli_rate(args: list[str], out: Path, env=None) -> tuple[float, str]:
     return float(rates[-1].replace(",", "")), p.stdout
 
 
-def chunk_rate(config, repeats: int) -> float:
-    """Steps/s of `jaxclass.train.build`'s chunk, the program the CLI runs (best of `repeats`)."""
+def chunk_rate(config, chunks: int) -> float:
+    """Steps/s of `jaxclass.train.build`'s chunk, the program the CLI runs: `chunks` chunks back to
+    back after the compiling one, total steps over total time (how the CLI's progress line counts;
+    a best-of figure would read faster than any CLI run on a machine whose speed drifts)."""
     import jax
 
     from jaxclass import train
@@ -56,12 +60,10 @@ def chunk_rate(config, repeats: int) -> float:
     fresh, _, chunk = train.build(config, phase)
     ts = fresh(train.seed_keys(config, 0))
     ts, _ = jax.block_until_ready(chunk(ts))  # compile
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
+    t0 = time.perf_counter()
+    for _ in range(chunks):
         ts, _ = jax.block_until_ready(chunk(ts))
-        best = min(best, time.perf_counter() - t0)
-    return config.updates_per_chunk * config.steps_per_update * config.num_seeds / best
+    return chunks * config.updates_per_chunk * config.steps_per_update * config.num_seeds / (time.perf_counter() - t0)
 
 
 def split(config, targets: int, repeats: int = 2) -> dict:
@@ -108,7 +110,6 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--updates", type=int, default=8, help="updates per CLI run (the first chunk is not timed)")
     ap.add_argument("--updates-per-chunk", type=int, default=2)
     ap.add_argument("--processes", type=int, default=len(os.sched_getaffinity(0)))
-    ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--split", action="store_true")
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
     args = ap.parse_args(argv)
@@ -150,9 +151,11 @@ def main(argv: list[str] | None = None) -> int:
             rate, _ = cli_rate(common + extra, Path(tmp) / name, env=cli_env)
             rows.append({"name": name, "what": what, "env_steps_per_s": rate})
             print(f"  {name:<12} {rate:>9,.0f} steps/s   {what}", flush=True)
-    rate = chunk_rate(config, args.repeats)
+            if name == "cli-default":  # right after it, so that machine drift between the two is small
+                chunk = chunk_rate(config, args.updates // args.updates_per_chunk - 1)  # the chunks a CLI run times
+                print(f"  {'chunk':<12} {chunk:>9,.0f} steps/s", flush=True)
     rows.append({"name": "chunk", "what": f"jaxclass.train.build chunk timed in this process ({devices} CPU devices)",
-                 "env_steps_per_s": rate})
+                 "env_steps_per_s": chunk})
     ref = rows[0]["env_steps_per_s"]
     lines = [f"machine: {machine.headline(info)}",
              f"python -m jaxclass.train --preset {args.preset}, exactly {args.targets} targets, "
@@ -161,7 +164,7 @@ def main(argv: list[str] | None = None) -> int:
     for r in rows:
         r["vs_one_core"] = r["env_steps_per_s"] / ref
         lines.append(f"{r['name']:<12} {r['env_steps_per_s']:>12,.0f} {r['vs_one_core']:>8.2f}x  {r['what']}")
-    agree = rows[2]["env_steps_per_s"] / rate
+    agree = rows[2]["env_steps_per_s"] / chunk
     lines.append(f"CLI progress line / its compiled chunk timed alone (default devices): {agree:.2f} (bar: within 10%)")
     extra = {}
     if args.split:
