@@ -10,10 +10,15 @@ import pytest
 from jaxclass.sim import EnvParams, EnvState, reset, step_batch
 
 
+# vmapped reset, compiled once per EnvParams: eager `jax.vmap(reset)` dispatches op by op (about
+# 7 s against under 2 s on this CPU)
+reset_batch = jax.jit(jax.vmap(reset, in_axes=(0, None)), static_argnums=1)
+
+
 def roll_targets(params: EnvParams, n_envs: int = 16, n_steps: int = 300):
     """Reset `n_envs` episodes (key 0), hover the drone for `n_steps` steps (key 1) under
     `step_batch`. Returns (reset state, then per step positions, velocities, goals, rewards as NumPy)."""
-    _, s0 = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(0), n_envs), params)
+    _, s0 = reset_batch(jax.random.split(jax.random.PRNGKey(0), n_envs), params)
 
     @jax.jit
     def roll(s):
@@ -85,3 +90,15 @@ def interrupt_after(prefix: str, count: int):
 @pytest.fixture
 def build_state():
     return make_state
+
+
+# Files with the longest tests (end-to-end CLI runs, several processes, a learning run), measured
+# with `--durations`. pytest-xdist hands out whole files (`--dist loadfile`) in collection order, so
+# these go first: the two workers then finish close together instead of one waiting on a long file.
+LONG_FILES_FIRST = ("test_sharding.py", "test_ppo_learns.py", "test_train_env.py", "test_train_cli.py",
+                    "test_distill.py", "test_evaluate.py", "test_perception.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    rank = {name: i for i, name in enumerate(LONG_FILES_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: order within a file kept

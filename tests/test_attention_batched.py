@@ -49,23 +49,22 @@ def test_batched_values_and_gradients_match_vmap_of_autodiff(heads, head_dim, m)
 
     params, features, mask, cts = setup(jax.random.PRNGKey(0))
 
-    def loss(fn):
+    def outputs_and_grad(fn):  # one compile: the outputs and the gradient of a weighted sum of them
         def f(p):
             mean, log_std, value = fn(p, features, mask)
-            return jnp.sum(mean * cts[0]) + jnp.sum(log_std * cts[1]) + jnp.sum(value * cts[2])
-        return f
+            return jnp.sum(mean * cts[0]) + jnp.sum(log_std * cts[1]) + jnp.sum(value * cts[2]), (mean, log_std, value)
+        (_, out), grad = jax.jit(jax.value_and_grad(f, has_aux=True))(params)
+        return jax.device_get(out), jax.device_get(grad)
 
-    want_out = jax.jit(jax.vmap(_plain_apply(config), in_axes=(None, 0, 0)))(params, features, mask)
-    got_out = jax.jit(apply.batched)(params, features, mask)
+    want_out, want = outputs_and_grad(jax.vmap(_plain_apply(config), in_axes=(None, 0, 0)))
+    got_out, got = outputs_and_grad(apply.batched)
     for g, w in zip(got_out, want_out):
         np.testing.assert_allclose(g, w, rtol=1e-5, atol=1e-5)
     # some log-stds must be clipped, some not, so both branches of the clip gradient are checked
-    raw_clipped = np.asarray(want_out[1])
-    assert np.any(raw_clipped == config.log_std_min) or np.any(raw_clipped == config.log_std_max)
-    assert np.any((raw_clipped > config.log_std_min) & (raw_clipped < config.log_std_max))
+    log_std = np.asarray(want_out[1])
+    assert np.any(log_std == config.log_std_min) or np.any(log_std == config.log_std_max)
+    assert np.any((log_std > config.log_std_min) & (log_std < config.log_std_max))
 
-    want = jax.device_get(jax.jit(jax.grad(loss(jax.vmap(_plain_apply(config), in_axes=(None, 0, 0)))))(params))
-    got = jax.device_get(jax.jit(jax.grad(loss(apply.batched)))(params))
     assert jax.tree.structure(got) == jax.tree.structure(want)
     scale = max(float(np.max(np.abs(x))) for x in jax.tree.leaves(want))
     for (path, g), w in zip(jax.tree_util.tree_leaves_with_path(got), jax.tree.leaves(want)):

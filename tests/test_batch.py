@@ -6,7 +6,8 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from jaxclass.sim import EnvParams, reset, step, step_batch
+from jaxclass.sim import EnvParams, step, step_batch
+from conftest import reset_batch
 
 P = EnvParams(max_targets=5)
 N = 16
@@ -14,7 +15,7 @@ N = 16
 
 @pytest.fixture(scope="module")
 def batch():
-    _, s = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(0), N), P)
+    _, s = reset_batch(jax.random.split(jax.random.PRNGKey(0), N), P)
     return s
 
 
@@ -47,6 +48,6 @@ def test_long_rollout_equals_vmap_step(batch):
 
 
 def test_bad_capacity():
-    _, s = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(0), 4), P)
+    _, s = reset_batch(jax.random.split(jax.random.PRNGKey(0), 4), P)
     with pytest.raises(ValueError, match="reset_capacity must be in"):
         step_batch(jax.random.split(jax.random.PRNGKey(0), 4), s, jnp.zeros((4, 3)), P, 5)

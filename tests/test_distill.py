@@ -9,7 +9,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from conftest import interrupt_after
+from conftest import interrupt_after, reset_batch
 from jaxclass import nets, train
 from jaxclass.ppo import Phase, PPOConfig, checkpoint
 from jaxclass.ppo.distill import make_distiller
@@ -46,7 +46,7 @@ def distilled():
 def test_student_learns_the_teacher_action(distilled):
     _, env, apply, ds, metrics = distilled
     assert metrics["bc_loss"][-1] < 0.1 * metrics["bc_loss"][0]
-    obs, _ = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(5), 32), env)
+    obs, _ = reset_batch(jax.random.split(jax.random.PRNGKey(5), 32), env)
     mean, log_std, _ = jax.vmap(apply, in_axes=(None, 0, 0))(ds.params, obs.features, obs.mask)
     np.testing.assert_allclose(np.asarray(mean), np.broadcast_to(np.asarray(TARGET), mean.shape), atol=0.1)
     # the NLL term shrinks the std towards the (small) imitation error

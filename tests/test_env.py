@@ -6,18 +6,19 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from conftest import make_state
+from conftest import make_state, reset_batch
 from jaxclass.sim import EnvParams, StepNoise, conflate, draw_noise, normalized_entropy, observe, reset, step, transition
 
 P = EnvParams()
 jstep = jax.jit(step)
+jreset = jax.jit(reset)  # eager reset dispatches op by op: seconds per call
 jtransition = jax.jit(transition)
 
 
 def _rollout(key, params, n_envs, n_steps):
     """Random-action rollout; actions are sometimes NaN / inf / far out of range."""
     k0, key = jax.random.split(key)
-    obs, state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(k0, n_envs), params)
+    obs, state = reset_batch(jax.random.split(k0, n_envs), params)
 
     def body(carry, k):
         state = carry
@@ -81,18 +82,18 @@ def test_one_trace_per_params():
         return step(key, state, action, params)
 
     jitted = jax.jit(fn)
-    _, s = reset(jax.random.PRNGKey(0), P)
+    _, s = jreset(jax.random.PRNGKey(0), P)
     for i in range(3):  # equal params, even a fresh but equal instance, reuse the compilation
         jitted(jax.random.PRNGKey(i), s, jnp.zeros(3), EnvParams())
     q = EnvParams(max_targets=5)
-    _, s5 = reset(jax.random.PRNGKey(0), q)
+    _, s5 = jreset(jax.random.PRNGKey(0), q)
     jitted(jax.random.PRNGKey(0), s5, jnp.zeros(3), q)  # second params: one more trace
     with pytest.raises(AssertionError):
         jitted(jax.random.PRNGKey(0), s5, jnp.zeros(3), q.replace(dt=0.5))
 
 
 def test_truncation_auto_resets():
-    _, s = reset(jax.random.PRNGKey(1), P)
+    _, s = jreset(jax.random.PRNGKey(1), P)
     s = s.replace(time_step=jnp.asarray(P.max_steps - 1, jnp.int32), episode_return=jnp.asarray(-7.0))
     obs, s2, r, term, trunc, info = jstep(jax.random.PRNGKey(2), s, jnp.zeros(3), P)
     assert bool(trunc) and not bool(term) and bool(info["done"])
@@ -208,7 +209,7 @@ def test_state_types_are_stable_so_a_step_loop_traces_once():
         return jax.tree_util.tree_map(lambda a: (a.shape, a.dtype, a.weak_type), tree)
 
     for params in (P, P.replace(randomize_beliefs=True, num_classes=3)):
-        obs, s = reset(jax.random.PRNGKey(0), params)
+        obs, s = jreset(jax.random.PRNGKey(0), params)
         obs2, s2, *_ = jstep(jax.random.PRNGKey(1), s, jnp.zeros(3), params)
         assert sig(s) == sig(s2) and sig(obs) == sig(obs2)
 
@@ -217,6 +218,6 @@ def test_state_types_are_stable_so_a_step_loop_traces_once():
     def loop_step(key, state):
         return step(key, state, jnp.zeros(3), P)[1]
 
-    _, s = reset(jax.random.PRNGKey(0), P)
+    _, s = jreset(jax.random.PRNGKey(0), P)
     for i in range(3):
         s = loop_step(jax.random.PRNGKey(i), s)

@@ -6,14 +6,15 @@ import numpy as np
 import pytest
 
 from benchmarks import numpy_env
-from jaxclass.sim import EnvParams, StepNoise, observe, reset, step, transition
+from jaxclass.sim import EnvParams, StepNoise, observe, step, transition
+from conftest import reset_batch
 
 
 def _mid_episode_states(params, n, steps, seed):
     """States after `steps` random steps: collisions, beliefs and classifications under way."""
     def run(key):
         k0, key = jax.random.split(key)
-        _, s = jax.vmap(reset, in_axes=(0, None))(jax.random.split(k0, n), params)
+        _, s = reset_batch(jax.random.split(k0, n), params)
 
         def body(s, k):
             ka, ks = jax.random.split(k)

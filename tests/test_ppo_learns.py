@@ -1,4 +1,4 @@
-"""PPO on the simulator: a short run (1 target, ~0.7M steps, about a minute) learns.
+"""PPO on the simulator: a short run (1 target, ~0.5M steps, under a minute) learns.
 
 Evaluated on identical episodes (uniform initial beliefs) against the random policy.
 """
@@ -23,7 +23,7 @@ def test_attention_policy_beats_random_after_a_short_run():
                       step_batch=step_batch)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))
     chunk = jax.jit(tr.update_chunk)
-    for _ in range(7):  # 7 x 25 updates x 4096 steps = 0.72M steps
+    for _ in range(5):  # 5 x 25 updates x 4096 steps = 0.51M steps
         ts, metrics = chunk(ts)
     assert np.all(np.isfinite(np.asarray(metrics["loss"])))
     params = ts.params
@@ -39,5 +39,5 @@ def test_attention_policy_beats_random_after_a_short_run():
     frac = lambda s: float(np.sum(s["num_classified"]) / np.sum(s["num_targets"]))
     print("classified", frac(ours), frac(rand), "return", float(np.mean(ours["episode_return"])),
           float(np.mean(rand["episode_return"])))
-    assert frac(ours) > frac(rand) + 0.1, (frac(ours), frac(rand))  # measured: 0.53 vs 0.11
+    assert frac(ours) > frac(rand) + 0.1, (frac(ours), frac(rand))  # measured: 0.49 vs 0.11 (0.53 after 0.72M steps)
     assert float(np.mean(ours["episode_return"])) > float(np.mean(rand["episode_return"])) + 20.0

@@ -8,7 +8,8 @@ import pytest
 
 from jaxclass.policies import make_handcrafted
 from jaxclass.rollout import run_episodes
-from jaxclass.sim import EnvParams, reset, step_batch
+from jaxclass.sim import EnvParams, step_batch
+from conftest import reset_batch
 
 P = EnvParams(max_targets=4, drone_model="quadrotor")
 
@@ -16,7 +17,7 @@ P = EnvParams(max_targets=4, drone_model="quadrotor")
 def test_quadrotor_rollout_is_finite_and_inside_the_arena():
     n = 32
     keys = jax.random.split(jax.random.PRNGKey(0), n)
-    _, s = jax.vmap(reset, in_axes=(0, None))(keys, P)
+    _, s = reset_batch(keys, P)
     assert s.mpc_z.shape == (n, P.mpc.horizon, 4)
 
     @jax.jit
