@@ -91,7 +91,7 @@ def test_cli_config_file_and_flags(tmp_path):
 
 
 def test_seeds_run_as_one_program(tmp_path):
-    config = TINY.replace(num_seeds=2, phases=(Phase(2 * 512, 1, 2),))
+    config = TINY.replace(num_seeds=2, phases=(Phase(2 * 512, 1, 2),), network="single_target")  # small compile
     train.run(config, tmp_path, log=lambda *a, **k: None)
     rows = [json.loads(x) for x in (tmp_path / "metrics.jsonl").read_text().splitlines()]
     assert len(rows[0]["loss_per_seed"]) == 2 and rows[0]["loss_per_seed"][0] != rows[0]["loss_per_seed"][1]
