@@ -7,9 +7,9 @@ masked observations included), but as one function of the batch: the Q, K and V 
 are one matrix product, the three heads another, and the backward pass is written out layer by
 layer (the formulas of `nets/layer_norm.py` and `nets/attention.py`, plus linear layers:
 dW = x^T dy summed over batch and targets in one product, dx = dy W^T). Autodiff through
-`vmap` leaves XLA:CPU many layout copies and small reductions; this form cut the attention
-policy's forward+backward time by about a quarter on a 2-core CPU (benchmarks/nets_throughput.py,
-docs/nets.md). The learner uses it through `apply.batched` (`jaxclass.ppo.batch_apply`).
+`vmap` leaves XLA:CPU many layout copies and small reductions; this form made a PPO minibatch
+step 1.4-1.5x faster on one core of a 2-core CPU, 1.7x over plain autodiff (docs/nets.md). The
+learner uses it through `apply.batched` (`jaxclass.ppo.batch_apply`).
 
 The gradient of the clipped log-std is passed where the raw value lies inside
 [log_std_min, log_std_max] (autodiff of `jnp.clip` gives 1/2 exactly at a bound, a set of
