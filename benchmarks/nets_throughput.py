@@ -106,12 +106,14 @@ def make(name: str):
         return nets.make(name)
     init, apply = nets.make("attention")
     if name == "attention-autodiff":
-        return init, _patched(apply)
+        return init, with_autodiff_formulas(apply)
     return init, lambda *args: apply(*args)  # no `batched` attribute: batched by jax.vmap
 
 
-def _patched(apply):
-    """Keep the autodiff formulas in place while `apply` is traced (jit traces lazily)."""
+def with_autodiff_formulas(apply):
+    """A per-observation attention `apply` run with autodiff of the plain layer-norm and attention
+    formulas in place of their hand-written VJPs, while it is traced (jit traces lazily); no
+    `batched` attribute, so it is batched by jax.vmap. The benchmark's and the tests' reference."""
     from unittest import mock
 
     from jaxclass.nets import attention, attention_policy, blocks, layer_norm, set_encoder

@@ -5,25 +5,15 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from benchmarks.nets_throughput import with_autodiff_formulas
 from jaxclass import nets
 from jaxclass.features import NUM_FEATURES
-from jaxclass.nets.attention import multi_head_attention_autodiff
 from jaxclass.ppo.batch_apply import batch_apply
 
 
 def _plain_apply(config):
     """The per-observation policy with every custom VJP replaced by autodiff of its formula."""
-    from unittest import mock
-
-    from jaxclass.nets import attention_policy, blocks, layer_norm, set_encoder
-    _, apply = nets.make("attention", config)
-
-    def run(*args):
-        with mock.patch.object(set_encoder, "multi_head_attention", multi_head_attention_autodiff), \
-                mock.patch.object(attention_policy, "multi_head_attention", multi_head_attention_autodiff), \
-                mock.patch.object(blocks, "layer_norm", layer_norm.layer_norm_autodiff):
-            return apply(*args)
-    return run
+    return with_autodiff_formulas(nets.make("attention", config)[1])
 
 
 @pytest.mark.parametrize("heads,head_dim,m", [(4, 16, 6)])  # the default sizes

@@ -14,14 +14,24 @@ import jax
 import jax.numpy as jnp
 
 
+def masked_softmax(logits: jnp.ndarray, m: jnp.ndarray) -> jnp.ndarray:
+    """Softmax over the last axis where m (broadcast against logits); all zero where nothing is."""
+    logits = jnp.where(m, logits, -1e9)
+    w = jnp.exp(logits - jnp.max(logits, axis=-1, keepdims=True)) * m
+    return w / jnp.maximum(jnp.sum(w, axis=-1, keepdims=True), 1e-30)
+
+
+def masked_softmax_bwd(dw: jnp.ndarray, w: jnp.ndarray, scale) -> jnp.ndarray:
+    """Cotangent of the logits from the weights' cotangent dw, times `scale` (1/sqrt(d_h) when the
+    logits were scaled): w (dw - sum_k dw w) scale. Masked entries have w = 0 and get none."""
+    return w * (dw - jnp.sum(dw * w, axis=-1, keepdims=True)) * scale
+
+
 def attention_weights(q: jnp.ndarray, k: jnp.ndarray, key_mask: jnp.ndarray) -> jnp.ndarray:
     """softmax_j(q_i . k_j / sqrt(d_h)) over unmasked keys, per head: (H, Lq, Lk); all zero
     where no key is unmasked."""
     logits = jnp.einsum("qhd,khd->hqk", q, k) / jnp.sqrt(jnp.float32(q.shape[-1]))
-    m = key_mask[None, None, :]
-    logits = jnp.where(m, logits, -1e9)
-    w = jnp.exp(logits - jnp.max(logits, axis=-1, keepdims=True)) * m
-    return w / jnp.maximum(jnp.sum(w, axis=-1, keepdims=True), 1e-30)
+    return masked_softmax(logits, key_mask[None, None, :])
 
 
 @jax.custom_vjp
@@ -43,7 +53,7 @@ def _bwd(res, d_out):
     q, k, v, w = res
     dw = jnp.einsum("qhd,khd->hqk", d_out, v)
     dv = jnp.einsum("hqk,qhd->khd", w, d_out)
-    dl = w * (dw - jnp.sum(dw * w, axis=-1, keepdims=True)) / jnp.sqrt(jnp.float32(q.shape[-1]))
+    dl = masked_softmax_bwd(dw, w, 1.0 / jnp.sqrt(jnp.float32(q.shape[-1])))
     return jnp.einsum("hqk,khd->qhd", dl, k), jnp.einsum("hqk,qhd->khd", dl, q), dv, None
 
 

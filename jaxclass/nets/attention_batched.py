@@ -23,24 +23,8 @@ import functools
 import jax
 import jax.numpy as jnp
 
-from jaxclass.nets.layer_norm import normalise
-
-
-def _norm_bwd(g, xhat, rstd):
-    """Layer norm's input cotangent from g = dy * scale (nets/layer_norm.py)."""
-    return rstd * (g - jnp.mean(g, axis=-1, keepdims=True) - xhat * jnp.mean(g * xhat, axis=-1, keepdims=True))
-
-
-def _softmax(logits, m):
-    """Softmax over the last axis where m; all zero where no entry is unmasked."""
-    logits = jnp.where(m, logits, -1e9)
-    w = jnp.exp(logits - jnp.max(logits, axis=-1, keepdims=True)) * m
-    return w / jnp.maximum(jnp.sum(w, axis=-1, keepdims=True), 1e-30)
-
-
-def _softmax_bwd(dw, w, s):
-    """Cotangent of the logits (times scale s) from the weights' cotangent dw."""
-    return w * (dw - jnp.sum(dw * w, axis=-1, keepdims=True)) * s
+from jaxclass.nets.attention import masked_softmax, masked_softmax_bwd
+from jaxclass.nets.layer_norm import normalise, normalise_bwd
 
 
 def _sum_lead(x):
@@ -66,10 +50,10 @@ def _ln_res_ln(p, x):
 def _ln_res_ln_bwd(p, saved, dy):
     """(grads of the block's parameters, cotangent of its input)."""
     xh1, r1, x1, z, xh2, r2 = saved
-    dr = _norm_bwd(dy * p["ln_out"]["scale"], xh2, r2)
+    dr = normalise_bwd(dy * p["ln_out"]["scale"], xh2, r2)
     dz = jnp.where(z > 0, dr, 0.0)
     dx1 = dr + dz @ p["res"]["w"].T
-    dx = _norm_bwd(dx1 * p["ln_in"]["scale"], xh1, r1)
+    dx = normalise_bwd(dx1 * p["ln_in"]["scale"], xh1, r1)
     grads = {"ln_in": {"scale": _sum_lead(dx1 * xh1), "bias": _sum_lead(dx1)},
              "res": {"w": _weight_grad(x1, dz), "b": _sum_lead(dz)},
              "ln_out": {"scale": _sum_lead(dy * xh2), "bias": _sum_lead(dy)}}
@@ -87,7 +71,7 @@ def _forward(params, features, mask, num_heads, log_std_min, log_std_max):
     b_qkv = jnp.concatenate([sab["q"]["b"], sab["k"]["b"], sab["v"]["b"]])
     qkv = features @ w_qkv + b_qkv
     q, k, v = (qkv[..., i * d:(i + 1) * d].reshape(b, m, num_heads, dh) for i in range(3))
-    w1 = _softmax(jnp.einsum("bqhd,bkhd->bhqk", q, k) * s, mask[:, None, None, :])
+    w1 = masked_softmax(jnp.einsum("bqhd,bkhd->bhqk", q, k) * s, mask[:, None, None, :])
     x, block1 = _ln_res_ln(sab["out"], (q + jnp.einsum("bhqk,bkhd->bqhd", w1, v)).reshape(b, m, d))
     e1 = jnp.where(mask[..., None], x, 0.0)
     # PMA (eq. 4): query W_q^h v_s^h, keys and values affine maps of e1, then LN(Res(LN))
@@ -96,13 +80,13 @@ def _forward(params, features, mask, num_heads, log_std_min, log_std_max):
     w_kv = jnp.concatenate([pma["k"]["w"], pma["v"]["w"]], axis=1)
     kv = e1 @ w_kv + jnp.concatenate([pma["k"]["b"], pma["v"]["b"]])
     k2, v2 = kv[..., :d].reshape(b, m, num_heads, dh), kv[..., d:].reshape(b, m, num_heads, dh)
-    w2 = _softmax(jnp.einsum("he,bkhe->bhk", qs, k2) * s, mask[:, None, :])
+    w2 = masked_softmax(jnp.einsum("he,bkhe->bhk", qs, k2) * s, mask[:, None, :])
     e2, block2 = _ln_res_ln(pma["out"], (seed[None] + jnp.einsum("bhk,bkhe->bhe", w2, v2)).reshape(b, d))
     # heads: mean, log-std, value in one product
     w_h = jnp.concatenate([heads["mean"]["w"], heads["log_std"]["w"], heads["value"]["w"]], axis=1)
     out = e2 @ w_h + jnp.concatenate([heads["mean"]["b"], heads["log_std"]["b"], heads["value"]["b"]])
     ls_raw = out[:, 3:6]
-    saved = (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw)
+    saved = (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw, w_kv, w_h)
     return (out[:, :3], jnp.clip(ls_raw, log_std_min, log_std_max), out[:, 6]), saved
 
 
@@ -118,30 +102,28 @@ def _fwd(params, features, mask, num_heads, log_std_min, log_std_max):
 
 
 def _bwd(num_heads, log_std_min, log_std_max, res, cotangents):
-    params, (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw) = res
+    params, (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw, w_kv, w_h) = res
     d_mean, d_log_std, d_value = cotangents
     b, m, _ = features.shape
-    sab, pma, heads = params["sab"], params["pma"], params["heads"]
+    sab, pma = params["sab"], params["pma"]
     d = sab["q"]["w"].shape[1]
     dh = d // num_heads
     s = 1.0 / jnp.sqrt(jnp.float32(dh))
     # heads
     d_ls = jnp.where((ls_raw >= log_std_min) & (ls_raw <= log_std_max), d_log_std, 0.0)
     d_out = jnp.concatenate([d_mean, d_ls, d_value[:, None]], axis=1)  # (B, 7)
-    w_h = jnp.concatenate([heads["mean"]["w"], heads["log_std"]["w"], heads["value"]["w"]], axis=1)
     dw_h, db_h = e2.T @ d_out, jnp.sum(d_out, axis=0)
     g_heads = {name: {"w": dw_h[:, sl], "b": db_h[sl]}
                for name, sl in (("mean", slice(0, 3)), ("log_std", slice(3, 6)), ("value", slice(6, 7)))}
     # PMA
     g_pma_out, dp = _ln_res_ln_bwd(pma["out"], block2, d_out @ w_h.T)
     dp = dp.reshape(b, num_heads, dh)
-    dl2 = _softmax_bwd(jnp.einsum("bhe,bkhe->bhk", dp, v2), w2, s)
+    dl2 = masked_softmax_bwd(jnp.einsum("bhe,bkhe->bhk", dp, v2), w2, s)
     dv2 = jnp.einsum("bhk,bhe->bkhe", w2, dp)
     dk2 = jnp.einsum("bhk,he->bkhe", dl2, qs)
     dqs = jnp.einsum("bhk,bkhe->he", dl2, k2)
     d_kv = jnp.concatenate([dk2.reshape(b, m, d), dv2.reshape(b, m, d)], axis=-1)
     dw_kv, db_kv = _weight_grad(e1, d_kv), _sum_lead(d_kv)
-    w_kv = jnp.concatenate([pma["k"]["w"], pma["v"]["w"]], axis=1)
     g_pma = {"seed": jnp.sum(dp, axis=0) + jnp.einsum("he,hde->hd", dqs, pma["q"]),
              "q": jnp.einsum("hd,he->hde", pma["seed"], dqs),
              "k": {"w": dw_kv[:, :d], "b": db_kv[:d]}, "v": {"w": dw_kv[:, d:], "b": db_kv[d:]},
@@ -149,7 +131,7 @@ def _bwd(num_heads, log_std_min, log_std_max, res, cotangents):
     # SAB
     g_sab_out, de = _ln_res_ln_bwd(sab["out"], block1, jnp.where(mask[..., None], d_kv @ w_kv.T, 0.0))
     de = de.reshape(b, m, num_heads, dh)
-    dl1 = _softmax_bwd(jnp.einsum("bqhd,bkhd->bhqk", de, v), w1, s)
+    dl1 = masked_softmax_bwd(jnp.einsum("bqhd,bkhd->bhqk", de, v), w1, s)
     dq = de + jnp.einsum("bhqk,bkhd->bqhd", dl1, k)
     dk = jnp.einsum("bhqk,bqhd->bkhd", dl1, q)
     dv = jnp.einsum("bhqk,bqhd->bkhd", w1, de)

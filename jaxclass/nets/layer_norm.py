@@ -35,10 +35,14 @@ def _fwd(x, scale, bias, eps):
     return xhat * scale + bias, (xhat, rstd, scale)
 
 
+def normalise_bwd(g, xhat, rstd):
+    """Cotangent of layer norm's input from g = dy * scale: rstd (g - mean(g) - x^ mean(g x^))."""
+    return rstd * (g - jnp.mean(g, axis=-1, keepdims=True) - xhat * jnp.mean(g * xhat, axis=-1, keepdims=True))
+
+
 def _bwd(eps, res, dy):
     xhat, rstd, scale = res
-    g = dy * scale
-    dx = rstd * (g - jnp.mean(g, axis=-1, keepdims=True) - xhat * jnp.mean(g * xhat, axis=-1, keepdims=True))
+    dx = normalise_bwd(dy * scale, xhat, rstd)
     lead = tuple(range(dy.ndim - 1))
     return dx, jnp.sum(dy * xhat, axis=lead), jnp.sum(dy, axis=lead)
 
