@@ -1,13 +1,25 @@
-"""Shared helpers: hand-built states for worked cases."""
+"""Shared helpers: hand-built states for worked cases; the tests' XLA optimisation level."""
 
 from __future__ import annotations
 
-import jax
-import jax.numpy as jnp
-import numpy as np
-import pytest
+import os
 
-from jaxclass.sim import EnvParams, EnvState, reset, step_batch
+# The suite is compile-bound (small shapes, few steps): XLA's backend optimisation level 0 compiles
+# in about 3/4 of the CPU time (measured: 7 training/evaluation test files, 329 s against 447 s,
+# side by side one per core). It is set before JAX starts its backend, so every test process and
+# every subprocess a test starts (they inherit the environment) uses it. Tests whose running time
+# matters (the learning test) compile their long programs with `OPTIMISED`. The README's main job
+# and every user run keep XLA's default (level 2).
+if "xla_backend_optimization_level" not in os.environ.get("XLA_FLAGS", ""):
+    os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_backend_optimization_level=0").strip()
+OPTIMISED = {"xla_backend_optimization_level": 2}  # jax.jit(..., compiler_options=OPTIMISED): XLA's default
+
+import jax  # noqa: E402
+import jax.numpy as jnp  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+
+from jaxclass.sim import EnvParams, EnvState, reset, step_batch  # noqa: E402
 
 
 # vmapped reset, compiled once per EnvParams: eager `jax.vmap(reset)` dispatches op by op (about

@@ -113,7 +113,11 @@ def test_no_overlap_stays_in_long_runs(long_run):
     depth = np.where(pair, 2 * P.target_radius - d, -np.inf)
     # collisions happened (so the check means something)
     assert (depth > -0.05).sum() > 100
-    assert depth.max() <= 0.1, depth.max()  # transient overlap below 1/6 of the radius
+    # a pinch's overlap is at most what a pair closes in one substep, both at the top speed
+    # (per-axis clip, so sqrt(2) x target_speed_max each); measured 0.03-0.11 m over seeds and XLA
+    # optimisation levels (the trajectories are chaotic: rounding decides which pinches occur)
+    closing = 2 * np.sqrt(2) * P.target_speed_max * P.dt / P.physics_substeps
+    assert depth.max() <= closing, (depth.max(), closing)
     overlapped = depth > 0.01
     assert not (overlapped[:, 1:] & overlapped[:, :-1]).any(), "an overlap lasted two steps"
 

@@ -155,6 +155,7 @@ def test_batch_split_over_two_devices_equals_one_device():
         np.testing.assert_allclose(np.asarray(u3), np.asarray(u1[:5]), rtol=1e-5, atol=1e-6)
         print("SPLIT-OK")
     """)
-    env = dict(os.environ, XLA_FLAGS="--xla_force_host_platform_device_count=2", JAX_PLATFORMS="cpu")
+    env = dict(os.environ, XLA_FLAGS=f"{os.environ.get('XLA_FLAGS', '')} --xla_force_host_platform_device_count=2",
+               JAX_PLATFORMS="cpu")
     p = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0 and "SPLIT-OK" in p.stdout, p.stdout[-2000:] + p.stderr[-2000:]

@@ -13,6 +13,7 @@ from jaxclass.policies import random_policy
 from jaxclass.ppo import PPOConfig, make_trainer
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams, reset, step_batch
+from conftest import OPTIMISED
 
 
 @pytest.mark.slow
@@ -22,7 +23,7 @@ def test_attention_policy_beats_random_after_a_short_run():
     tr = make_trainer(config, EnvParams(min_targets=1, max_targets=1, randomize_beliefs=True), reset, apply, init, 9,
                       step_batch=step_batch)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))
-    chunk = jax.jit(tr.update_chunk)
+    chunk = jax.jit(tr.update_chunk, compiler_options=OPTIMISED)  # runs ~40 s: XLA's full optimisation
     for _ in range(5):  # 5 x 25 updates x 4096 steps = 0.51M steps
         ts, metrics = chunk(ts)
     assert np.all(np.isfinite(np.asarray(metrics["loss"])))

@@ -50,7 +50,7 @@ TINY = ["--network", "single_target", "--phases", "128:1:2", "--num-envs", "4", 
 def _train(args, devices=1, timeout=400):
     env = dict(os.environ, JAX_PLATFORMS="cpu")
     if devices > 1:
-        env["XLA_FLAGS"] = f"--xla_force_host_platform_device_count={devices}"
+        env["XLA_FLAGS"] = f"{env.get('XLA_FLAGS', '')} --xla_force_host_platform_device_count={devices}".strip()
     p = subprocess.run([sys.executable, "-m", "jaxclass.train", *args], env=env, capture_output=True, text=True,
                        timeout=timeout)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
