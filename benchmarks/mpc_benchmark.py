@@ -4,11 +4,13 @@
 
 (a) per-step solve time of `mpc_step` (jit, warm-started) for 1, 64 and 1024 drones: median and
     p95 over `--repeats` calls after warm-up, on one device and split over one XLA CPU device per
-    core (`jaxclass.mpc.batch_mpc_step`), side by side;
+    core (`jaxclass.mpc.batch_mpc_step`), side by side, for each prediction model
+    (`MPCParams.integrator`: "rk4", the default, and "midpoint");
 (b) closed-loop tracking from 32 random starts (up to 3 m and 3 rad away) to a hover goal over
     5 s: final error, settling time (position within 0.1 m and yaw within 5 deg for good) for the
-    MPC, the LQR of the model linearised about hover (same stage weights, inputs unbounded, so
-    it may violate the box), and that LQR saturated to the box; maximum input-box violation.
+    MPC with each prediction model (the simulated drone integrates with RK4 in every run), the
+    LQR of the model linearised about hover (same stage weights, inputs unbounded, so it may
+    violate the box), and that LQR saturated to the box; maximum input-box violation.
 Writes `benchmarks/results/mpc_benchmark-<backend>.json` and `.txt`.
 """
 
@@ -32,26 +34,28 @@ from jaxclass.mpc import (MPCParams, QuadrotorParams, batch_mpc_step, closed_loo
 from jaxclass.mpc.lqr import closed_loop_lqr, gain  # noqa: E402
 
 Q, M = QuadrotorParams(), MPCParams()
+MIDPOINT = M.replace(integrator="midpoint")
+MODELS = {"rk4": M, "midpoint": MIDPOINT}
 
 
-def solve_times(n: int, repeats: int, split: bool = False) -> dict:
+def solve_times(n: int, repeats: int, split: bool = False, mpc: MPCParams = M) -> dict:
     rng = np.random.default_rng(0)
     x = jnp.asarray(np.stack([np.asarray(hover_state(np.r_[rng.uniform(-3, 3, 2), 4.0], rng.uniform(-3, 3)))
                               for _ in range(n)]), jnp.float32)
     goal = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (n, 1))
-    s = jax.vmap(lambda _: init_solver(M))(jnp.arange(n))
+    s = jax.vmap(lambda _: init_solver(mpc))(jnp.arange(n))
     if split:  # jaxclass.mpc.batch_mpc_step: the drones split over every local device
-        step = batch_mpc_step(Q, M)
+        step = batch_mpc_step(Q, mpc)
         f = lambda s, x, goal, q, m: step(s, x, goal)
     else:  # one device
         f = jax.jit(jax.vmap(mpc_step, in_axes=(0, 0, 0, None, None)), static_argnums=(3, 4))
     for _ in range(3):
-        u, s = f(s, x, goal, Q, M)
+        u, s = f(s, x, goal, Q, mpc)
     jax.block_until_ready(u)
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        u, s = f(s, x, goal, Q, M)
+        u, s = f(s, x, goal, Q, mpc)
         np.asarray(u)
         times.append(time.perf_counter() - t0)
     return {"median_ms": 1e3 * float(np.median(times)), "p95_ms": 1e3 * float(np.percentile(times, 95))}
@@ -66,6 +70,7 @@ def tracking(n: int = 32, steps: int = 100) -> dict:
     k = gain(Q, M)
     runs = {
         "mpc": jax.jit(jax.vmap(lambda x, g: closed_loop(x, g, steps, Q, M)[:2]))(x0, goal),
+        "mpc_midpoint": jax.jit(jax.vmap(lambda x, g: closed_loop(x, g, steps, Q, MIDPOINT)[:2]))(x0, goal),
         "lqr": jax.jit(jax.vmap(lambda x, g: closed_loop_lqr(x, g, steps, Q, k=k)))(x0, goal),
         "saturated_lqr": jax.jit(jax.vmap(lambda x, g: closed_loop_lqr(x, g, steps, Q, k=k, saturate=True)))(x0, goal),
     }
@@ -94,16 +99,19 @@ def main(argv=None) -> int:
     print(f"machine: {machine.headline(info)}")
     print(f"MPC: horizon {M.horizon} x {Q.tau_l} s, {M.iterations} Adam iterations per solve; "
           f"{jax.local_device_count()} local devices")
-    head = f"{'drones':>7} {'1 device ms':>12} {'p95':>7}   {str(jax.local_device_count()) + ' devices ms':>12} {'p95':>7}"
+    head = (f"{'model':>9} {'drones':>7} {'1 device ms':>12} {'p95':>7}   "
+            f"{str(jax.local_device_count()) + ' devices ms':>12} {'p95':>7}")
     print(head)
     lines = [head]
     times, split_times = {}, {}
-    for n in (1, 64, 1024):
-        times[n] = solve_times(n, args.repeats)
-        split_times[n] = solve_times(n, args.repeats, split=True)
-        lines.append(f"{n:>7} {times[n]['median_ms']:>12.2f} {times[n]['p95_ms']:>7.2f}   "
-                     f"{split_times[n]['median_ms']:>12.2f} {split_times[n]['p95_ms']:>7.2f}")
-        print(lines[-1], flush=True)
+    for model, mpc in MODELS.items():
+        for n in (1, 64, 1024):
+            key = str(n) if model == "rk4" else f"{n}-{model}"
+            times[key] = solve_times(n, args.repeats, mpc=mpc)
+            split_times[key] = solve_times(n, args.repeats, split=True, mpc=mpc)
+            lines.append(f"{model:>9} {n:>7} {times[key]['median_ms']:>12.2f} {times[key]['p95_ms']:>7.2f}   "
+                         f"{split_times[key]['median_ms']:>12.2f} {split_times[key]['p95_ms']:>7.2f}")
+            print(lines[-1], flush=True)
     track = tracking()
     lines.append(f"{'controller':<14} {'final m':>8} {'final deg':>9} {'settled':>8} {'settle s':>9} {'box viol.':>10}")
     print(lines[-1])
@@ -113,8 +121,7 @@ def main(argv=None) -> int:
                      f" {r['max_box_violation']:>10.3f}")
         print(lines[-1])
     path = machine.write_result(args.out, "mpc_benchmark", info,
-                                {"solve_times": {str(k): v for k, v in times.items()},
-                                 "solve_times_all_devices": {str(k): v for k, v in split_times.items()},
+                                {"solve_times": times, "solve_times_all_devices": split_times,
                                  "local_devices": jax.local_device_count(), "tracking": track},
                                 text="\n".join([f"machine: {machine.headline(info)}",
                                                  f"MPC: horizon {M.horizon} x {Q.tau_l} s, {M.iterations} Adam "

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from jaxclass.mpc import (MPCParams, QuadrotorParams, closed_loop, closed_loop_cost, continuous, hover_state,
-                          init_solver, mpc_step, solve, step)
+                          init_solver, mpc_step, solve, step, step_midpoint)
 from jaxclass.mpc.lqr import closed_loop_lqr
 
 Q, M = QuadrotorParams(), MPCParams()
+MIDPOINT = M.replace(integrator="midpoint")  # the faster prediction model: same accuracy bars
 U_MAX = np.asarray(Q.u_max, np.float32)
 fly = jax.jit(closed_loop, static_argnums=(2, 3, 4))
 fly_many = jax.jit(jax.vmap(closed_loop, in_axes=(0, 0, None, None, None)), static_argnums=(2, 3, 4))
@@ -41,19 +42,45 @@ def test_rk4_matches_fine_euler():
     np.testing.assert_allclose(step(x, u, Q), fine, atol=2e-5)
 
 
-def test_inputs_never_leave_the_box():
+def test_midpoint_and_rk4_have_their_orders():
+    """Halving tau_l divides the one-step error (against a 2000-substep Euler reference) by
+    about 2^3 for the midpoint rule and 2^5 for RK4 (local errors O(h^3), O(h^5))."""
+    x = hover_state(jnp.array([0.0, 0.0, 4.0]), 0.5).at[3:8].set(jnp.array([0.5, -0.3, 0.2, 0.1, -0.15]))
+    u = jnp.array([0.1, -0.2, 0.5, 1.0])
+    x64 = np.asarray(x, np.float64)
+
+    def reference(h):  # float64 NumPy Euler of the same continuous model
+        q = QuadrotorParams(tau_l=h)
+        f = lambda y: np.asarray(continuous(jnp.asarray(y, jnp.float32), u, q), np.float64)
+        y = x64.copy()
+        for _ in range(2000):
+            y = y + (h / 2000) * f(y)
+        return y
+
+    def error(integrator, h):
+        return np.linalg.norm(np.asarray(integrator(x, u, QuadrotorParams(tau_l=h)), np.float64) - reference(h))
+
+    ratio_mid = error(step_midpoint, 0.2) / error(step_midpoint, 0.1)
+    ratio_rk4 = error(step, 0.4) / error(step, 0.2)
+    assert 5.0 < ratio_mid < 12.0, ratio_mid
+    assert 16.0 < ratio_rk4 < 48.0, ratio_rk4
+
+
+@pytest.mark.parametrize("mpc", [M, MIDPOINT], ids=["rk4", "midpoint"])
+def test_inputs_never_leave_the_box(mpc):
     x0 = _starts(16, 0, radius=20.0)  # far goals: saturating inputs
     goals = jnp.asarray(np.random.default_rng(1).uniform(-20, 20, (16, 4)) * [1, 1, 0.1, 0.2] + [0, 0, 4, 0],
                         jnp.float32)
-    _, us, _ = fly_many(x0, goals, 60, Q, M)
+    _, us, _ = fly_many(x0, goals, 60, Q, mpc)
     assert np.all(np.abs(np.asarray(us)) <= U_MAX)
     assert np.max(np.abs(np.asarray(us)) / U_MAX) > 0.95  # the box was reached: the check means something
 
 
-def test_reaches_static_goals_from_random_starts():
+@pytest.mark.parametrize("mpc", [M, MIDPOINT], ids=["rk4", "midpoint"])
+def test_reaches_static_goals_from_random_starts(mpc):
     x0 = _starts(6, 2)
     goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (6, 1))
-    xs, _, _ = fly_many(x0, goals, 100, Q, M)  # 5 s
+    xs, _, _ = fly_many(x0, goals, 100, Q, mpc)  # 5 s; the drone itself integrates with RK4
     late = np.asarray(xs[:, 80:])  # the last second
     pos_err = np.linalg.norm(late[..., :3] - np.asarray(goals[:, None, :3]), axis=-1)
     yaw_err = np.degrees(np.abs((late[..., 8] + np.pi) % (2 * np.pi) - np.pi))
@@ -82,10 +109,12 @@ def test_vmapped_solves_equal_single_solves():
         np.testing.assert_allclose(s_b.z[i], s.z, rtol=1e-5, atol=1e-5)
 
 
-def test_fixed_budget_close_to_converged_reference():
+@pytest.mark.parametrize("mpc", [M, MIDPOINT], ids=["rk4", "midpoint"])
+def test_fixed_budget_close_to_converged_reference(mpc):
+    """Realised cost within 10% of the RK4 MPC run to convergence (200 iterations)."""
     x0 = _starts(4, 5)
     goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (4, 1))
-    xs, us, _ = fly_many(x0, goals, 80, Q, M)
+    xs, us, _ = fly_many(x0, goals, 80, Q, mpc)
     xr, ur, _ = fly_many(x0, goals, 80, Q, M.replace(iterations=200))
     for i in range(4):
         c = float(closed_loop_cost(xs[i], us[i], goals[i]))
@@ -127,6 +156,8 @@ def test_non_finite_inputs_hover_and_keep_state():
 def test_bad_params():
     with pytest.raises(ValueError, match="MPCParams.horizon"):
         MPCParams(horizon=0)
+    with pytest.raises(ValueError, match=r"MPCParams.integrator must be one of \('rk4', 'midpoint'\), got 'euler'"):
+        MPCParams(integrator="euler")
     with pytest.raises(ValueError, match="QuadrotorParams.max_vz"):
         QuadrotorParams(max_vz=-1.0)
 

@@ -1,7 +1,7 @@
 """Jitted gradient-based MPC flying the Zhu & Alonso-Mora quadrotor model (paper §IV-C, eq. 6)."""
 
 from jaxclass.mpc.batch import batch_mpc_step
-from jaxclass.mpc.dynamics import continuous, hover_state, step
+from jaxclass.mpc.dynamics import INTEGRATORS, continuous, hover_state, step, step_midpoint
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass.mpc.solver import (
            SolverState,
@@ -13,4 +13,4 @@ from jaxclass.mpc.solver import (
 )
 
 __all__ = ["MPCParams", "batch_mpc_step", "QuadrotorParams", "SolverState", "closed_loop", "closed_loop_cost", "continuous",
-           "hover_state", "init_solver", "mpc_step", "solve", "step"]
+           "hover_state", "init_solver", "mpc_step", "solve", "step", "step_midpoint", "INTEGRATORS"]

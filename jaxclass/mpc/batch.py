@@ -1,6 +1,6 @@
 """`mpc_step` for a batch of drones, split over every local device (both cores of a CPU too).
 
-One drone's solve is a chain of 10 Adam iterations over a 20-step RK4 rollout: small sequential
+One drone's solve is a chain of 10 Adam iterations over a 20-step model rollout: small sequential
 operations that one XLA device runs on one core at a time. Splitting the drones over the local
 devices (`jax.shard_map`; on a CPU, one XLA device per core: `XLA_FLAGS=
 --xla_force_host_platform_device_count=N`, as `python -m jaxclass.train` sets by default) runs

@@ -10,7 +10,7 @@ from __future__ import annotations
 import jax
 import jax.numpy as jnp
 
-from jaxclass.mpc.dynamics import step
+from jaxclass.mpc.dynamics import INTEGRATORS, step
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
 
 
@@ -23,17 +23,18 @@ def pose_error(x: jnp.ndarray, goal: jnp.ndarray) -> jnp.ndarray:
     return jnp.concatenate([x[:3] - goal[:3], wrap(x[8] - goal[3])[None]])
 
 
-def rollout(x0: jnp.ndarray, us: jnp.ndarray, quad: QuadrotorParams) -> jnp.ndarray:
-    """States after each input of `us` (N, 4): (N, 9)."""
+def rollout(x0: jnp.ndarray, us: jnp.ndarray, quad: QuadrotorParams, integrator=step) -> jnp.ndarray:
+    """States after each input of `us` (N, 4): (N, 9), integrated with `integrator` (RK4 `step`
+    unless given)."""
     def body(x, u):
-        x = step(x, u, quad)
+        x = integrator(x, u, quad)
         return x, x
 
     return jax.lax.scan(body, x0, us)[1]
 
 
 def sequence_cost(us: jnp.ndarray, x0: jnp.ndarray, goal: jnp.ndarray, quad: QuadrotorParams, mpc: MPCParams):
-    xs = rollout(x0, us, quad)
+    xs = rollout(x0, us, quad, INTEGRATORS[mpc.integrator])  # the prediction model
     u_max = jnp.asarray(quad.u_max)
     e = jax.vmap(pose_error, in_axes=(0, None))(xs, goal)
     e0 = pose_error(x0, goal)

@@ -47,6 +47,18 @@ def step(x: jnp.ndarray, u: jnp.ndarray, p: QuadrotorParams) -> jnp.ndarray:
     return x + (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4)
 
 
+def step_midpoint(x: jnp.ndarray, u: jnp.ndarray, p: QuadrotorParams) -> jnp.ndarray:
+    """One explicit-midpoint (RK2) step of tau_l seconds: half RK4's model evaluations, second
+    order. Offered as the MPC's prediction model (`MPCParams.integrator="midpoint"`): the solver
+    differentiates 20 of these per Adam iteration, so it halves the solve; the simulated drone
+    itself always integrates with `step` (RK4)."""
+    h = p.tau_l
+    return x + h * continuous(x + 0.5 * h * continuous(x, u, p), u, p)
+
+
+INTEGRATORS = {"rk4": step, "midpoint": step_midpoint}
+
+
 def hover_state(pos, yaw) -> jnp.ndarray:
     """At rest at `pos` (3,) m with heading `yaw` rad."""
     return jnp.concatenate([jnp.asarray(pos, jnp.float32), jnp.zeros(5), jnp.asarray(yaw, jnp.float32)[None]])

@@ -7,6 +7,8 @@ import math
 
 from jaxclass.validate import check_float, check_int
 
+INTEGRATOR_NAMES = ("rk4", "midpoint")  # the keys of jaxclass.mpc.dynamics.INTEGRATORS
+
 
 @dataclasses.dataclass(frozen=True)
 class QuadrotorParams:
@@ -47,8 +49,13 @@ class MPCParams:
     w_g: float = 10.0  # terminal cost, ||e_N|| / ||e_0|| (paper eq. 6)
     w_track: float = 1.0  # stage tracking cost ||e_k||^2 (position m, yaw rad): shapes the path
     w_vel: float = 1.0  # terminal velocity cost ||v_N||^2: arrive and stop
+    # the solver's prediction model: "rk4" (the simulated drone's own integrator) or "midpoint"
+    # (RK2: about half the solve time; the simulated drone still integrates with RK4; docs/mpc.md)
+    integrator: str = "rk4"
 
     def __post_init__(self):
+        if self.integrator not in INTEGRATOR_NAMES:
+            raise ValueError(f"MPCParams.integrator must be one of {INTEGRATOR_NAMES}, got {self.integrator!r}")
         for name in ("horizon", "iterations"):
             check_int(self, name, 1, 10_000)
         check_float(self, "learning_rate", 0.0, open_lo=True)
