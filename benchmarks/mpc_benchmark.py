@@ -5,7 +5,7 @@
 (a) per-step solve time of `mpc_step` (jit, warm-started) for 1, 64 and 1024 drones: median and
     p95 over `--repeats` calls after warm-up, on one device and split over one XLA CPU device per
     core (`jaxclass.mpc.batch_mpc_step`), side by side, for each prediction model
-    (`MPCParams.integrator`: "rk4", the default, and "midpoint");
+    (`MPCParams.integrator`: "midpoint", the default, and "rk4");
 (b) closed-loop tracking from 32 random starts (up to 3 m and 3 rad away) to a hover goal over
     5 s: final error, settling time (position within 0.1 m and yaw within 5 deg for good) for the
     MPC with each prediction model (the simulated drone integrates with RK4 in every run), the
@@ -34,8 +34,8 @@ from jaxclass.mpc import (MPCParams, QuadrotorParams, batch_mpc_step, closed_loo
 from jaxclass.mpc.lqr import closed_loop_lqr, gain  # noqa: E402
 
 Q, M = QuadrotorParams(), MPCParams()
-MIDPOINT = M.replace(integrator="midpoint")
-MODELS = {"rk4": M, "midpoint": MIDPOINT}
+RK4, MIDPOINT = M.replace(integrator="rk4"), M.replace(integrator="midpoint")
+MODELS = {"midpoint": MIDPOINT, "rk4": RK4}
 
 
 def solve_times(n: int, repeats: int, split: bool = False, mpc: MPCParams = M) -> dict:
@@ -69,8 +69,8 @@ def tracking(n: int = 32, steps: int = 100) -> dict:
     u_max = np.asarray(Q.u_max, np.float32)
     k = gain(Q, M)
     runs = {
-        "mpc": jax.jit(jax.vmap(lambda x, g: closed_loop(x, g, steps, Q, M)[:2]))(x0, goal),
         "mpc_midpoint": jax.jit(jax.vmap(lambda x, g: closed_loop(x, g, steps, Q, MIDPOINT)[:2]))(x0, goal),
+        "mpc_rk4": jax.jit(jax.vmap(lambda x, g: closed_loop(x, g, steps, Q, RK4)[:2]))(x0, goal),
         "lqr": jax.jit(jax.vmap(lambda x, g: closed_loop_lqr(x, g, steps, Q, k=k)))(x0, goal),
         "saturated_lqr": jax.jit(jax.vmap(lambda x, g: closed_loop_lqr(x, g, steps, Q, k=k, saturate=True)))(x0, goal),
     }
@@ -106,7 +106,7 @@ def main(argv=None) -> int:
     times, split_times = {}, {}
     for model, mpc in MODELS.items():
         for n in (1, 64, 1024):
-            key = str(n) if model == "rk4" else f"{n}-{model}"
+            key = f"{n}-{model}"
             times[key] = solve_times(n, args.repeats, mpc=mpc)
             split_times[key] = solve_times(n, args.repeats, split=True, mpc=mpc)
             lines.append(f"{model:>9} {n:>7} {times[key]['median_ms']:>12.2f} {times[key]['p95_ms']:>7.2f}   "

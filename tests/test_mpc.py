@@ -9,8 +9,8 @@ from jaxclass.mpc import (MPCParams, QuadrotorParams, closed_loop, closed_loop_c
                           init_solver, mpc_step, solve, step, step_midpoint)
 from jaxclass.mpc.lqr import closed_loop_lqr
 
-Q, M = QuadrotorParams(), MPCParams()
-MIDPOINT = M.replace(integrator="midpoint")  # the faster prediction model: same accuracy bars
+Q, M = QuadrotorParams(), MPCParams()  # the default prediction model: midpoint
+RK4, MIDPOINT = M.replace(integrator="rk4"), M.replace(integrator="midpoint")  # the closed-loop bars hold for both
 U_MAX = np.asarray(Q.u_max, np.float32)
 fly = jax.jit(closed_loop, static_argnums=(2, 3, 4))
 fly_many = jax.jit(jax.vmap(closed_loop, in_axes=(0, 0, None, None, None)), static_argnums=(2, 3, 4))
@@ -66,7 +66,7 @@ def test_midpoint_and_rk4_have_their_orders():
     assert 16.0 < ratio_rk4 < 48.0, ratio_rk4
 
 
-@pytest.mark.parametrize("mpc", [M, MIDPOINT], ids=["rk4", "midpoint"])
+@pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
 def test_inputs_never_leave_the_box(mpc):
     x0 = _starts(16, 0, radius=20.0)  # far goals: saturating inputs
     goals = jnp.asarray(np.random.default_rng(1).uniform(-20, 20, (16, 4)) * [1, 1, 0.1, 0.2] + [0, 0, 4, 0],
@@ -76,7 +76,7 @@ def test_inputs_never_leave_the_box(mpc):
     assert np.max(np.abs(np.asarray(us)) / U_MAX) > 0.95  # the box was reached: the check means something
 
 
-@pytest.mark.parametrize("mpc", [M, MIDPOINT], ids=["rk4", "midpoint"])
+@pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
 def test_reaches_static_goals_from_random_starts(mpc):
     x0 = _starts(6, 2)
     goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (6, 1))
@@ -109,13 +109,13 @@ def test_vmapped_solves_equal_single_solves():
         np.testing.assert_allclose(s_b.z[i], s.z, rtol=1e-5, atol=1e-5)
 
 
-@pytest.mark.parametrize("mpc", [M, MIDPOINT], ids=["rk4", "midpoint"])
+@pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
 def test_fixed_budget_close_to_converged_reference(mpc):
     """Realised cost within 10% of the RK4 MPC run to convergence (200 iterations)."""
     x0 = _starts(4, 5)
     goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (4, 1))
     xs, us, _ = fly_many(x0, goals, 80, Q, mpc)
-    xr, ur, _ = fly_many(x0, goals, 80, Q, M.replace(iterations=200))
+    xr, ur, _ = fly_many(x0, goals, 80, Q, RK4.replace(iterations=200))
     for i in range(4):
         c = float(closed_loop_cost(xs[i], us[i], goals[i]))
         c_ref = float(closed_loop_cost(xr[i], ur[i], goals[i]))

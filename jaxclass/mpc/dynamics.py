@@ -49,7 +49,7 @@ def step(x: jnp.ndarray, u: jnp.ndarray, p: QuadrotorParams) -> jnp.ndarray:
 
 def step_midpoint(x: jnp.ndarray, u: jnp.ndarray, p: QuadrotorParams) -> jnp.ndarray:
     """One explicit-midpoint (RK2) step of tau_l seconds: half RK4's model evaluations, second
-    order. Offered as the MPC's prediction model (`MPCParams.integrator="midpoint"`): the solver
+    order. The MPC's default prediction model (`MPCParams.integrator`): the solver
     differentiates 20 of these per Adam iteration, so it halves the solve; the simulated drone
     itself always integrates with `step` (RK4)."""
     h = p.tau_l

@@ -49,9 +49,10 @@ class MPCParams:
     w_g: float = 10.0  # terminal cost, ||e_N|| / ||e_0|| (paper eq. 6)
     w_track: float = 1.0  # stage tracking cost ||e_k||^2 (position m, yaw rad): shapes the path
     w_vel: float = 1.0  # terminal velocity cost ||v_N||^2: arrive and stop
-    # the solver's prediction model: "rk4" (the simulated drone's own integrator) or "midpoint"
-    # (RK2: about half the solve time; the simulated drone still integrates with RK4; docs/mpc.md)
-    integrator: str = "rk4"
+    # the solver's prediction model: "midpoint" (RK2: half the model evaluations, so about half
+    # the solve time, the same closed-loop accuracy) or "rk4" (the simulated drone's own
+    # integrator, which the drone uses whatever this says; docs/mpc.md)
+    integrator: str = "midpoint"
 
     def __post_init__(self):
         if self.integrator not in INTEGRATOR_NAMES:
