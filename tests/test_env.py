@@ -6,7 +6,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from conftest import make_state, reset_batch
+from conftest import OPTIMISED, make_state, reset_batch
 from jaxclass.sim import EnvParams, StepNoise, conflate, draw_noise, normalized_entropy, observe, reset, step, transition
 
 P = EnvParams()
@@ -34,7 +34,7 @@ def _rollout(key, params, n_envs, n_steps):
     return jax.lax.scan(body, state, jax.random.split(key, n_steps))
 
 
-rollout = jax.jit(_rollout, static_argnums=(1, 2, 3))
+rollout = jax.jit(_rollout, static_argnums=(1, 2, 3), compiler_options=OPTIMISED)  # 1024 x 450 steps: runtime-bound
 
 
 @pytest.fixture(scope="module")

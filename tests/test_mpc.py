@@ -42,26 +42,43 @@ def test_rk4_matches_fine_euler():
     np.testing.assert_allclose(step(x, u, Q), fine, atol=2e-5)
 
 
+def _continuous_numpy(x, u, q: QuadrotorParams):
+    """The model's equations (docs/mpc.md) in float64 NumPy: an independent reference."""
+    roll, pitch, yaw = x[6], x[7], x[8]
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([x[3], x[4], x[5],
+                     q.g * (c * np.tan(pitch) + s * np.tan(roll)) - q.drag_x * x[3],
+                     q.g * (s * np.tan(pitch) - c * np.tan(roll)) - q.drag_y * x[4],
+                     (q.vz_gain * u[2] - x[5]) / q.vz_tau,
+                     (q.roll_gain * u[0] - roll) / q.roll_tau,
+                     (q.pitch_gain * u[1] - pitch) / q.pitch_tau,
+                     u[3]])
+
+
 def test_midpoint_and_rk4_have_their_orders():
-    """Halving tau_l divides the one-step error (against a 2000-substep Euler reference) by
-    about 2^3 for the midpoint rule and 2^5 for RK4 (local errors O(h^3), O(h^5))."""
+    """Halving tau_l divides the one-step error (against a float64 NumPy integration of the same
+    equations, 2000 RK4 substeps) by about 2^3 for the midpoint rule and 2^5 for RK4 (local
+    errors O(h^3), O(h^5)); an Euler step would give 2^2."""
     x = hover_state(jnp.array([0.0, 0.0, 4.0]), 0.5).at[3:8].set(jnp.array([0.5, -0.3, 0.2, 0.1, -0.15]))
     u = jnp.array([0.1, -0.2, 0.5, 1.0])
-    x64 = np.asarray(x, np.float64)
+    x64, u64 = np.asarray(x, np.float64), np.asarray(u, np.float64)
 
-    def reference(h):  # float64 NumPy Euler of the same continuous model
-        q = QuadrotorParams(tau_l=h)
-        f = lambda y: np.asarray(continuous(jnp.asarray(y, jnp.float32), u, q), np.float64)
-        y = x64.copy()
-        for _ in range(2000):
-            y = y + (h / 2000) * f(y)
+    def reference(h, n=2000):
+        q, y, d = QuadrotorParams(tau_l=h), x64.copy(), h / 2000
+        f = lambda y: _continuous_numpy(y, u64, q)
+        for _ in range(n):
+            k1 = f(y)
+            k2 = f(y + 0.5 * d * k1)
+            k3 = f(y + 0.5 * d * k2)
+            y = y + (d / 6) * (k1 + 2 * k2 + 2 * k3 + f(y + d * k3))
         return y
 
     def error(integrator, h):
         return np.linalg.norm(np.asarray(integrator(x, u, QuadrotorParams(tau_l=h)), np.float64) - reference(h))
 
-    ratio_mid = error(step_midpoint, 0.2) / error(step_midpoint, 0.1)
-    ratio_rk4 = error(step, 0.4) / error(step, 0.2)
+    np.testing.assert_allclose(np.asarray(continuous(x, u, Q)), _continuous_numpy(x64, u64, Q), rtol=1e-5, atol=1e-6)
+    ratio_mid = error(step_midpoint, 0.2) / error(step_midpoint, 0.1)  # measured 7.4
+    ratio_rk4 = error(step, 0.4) / error(step, 0.2)  # measured 29
     assert 5.0 < ratio_mid < 12.0, ratio_mid
     assert 16.0 < ratio_rk4 < 48.0, ratio_rk4
 
@@ -109,13 +126,19 @@ def test_vmapped_solves_equal_single_solves():
         np.testing.assert_allclose(s_b.z[i], s.z, rtol=1e-5, atol=1e-5)
 
 
-@pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
-def test_fixed_budget_close_to_converged_reference(mpc):
-    """Realised cost within 10% of the RK4 MPC run to convergence (200 iterations)."""
+@pytest.fixture(scope="module")
+def converged():
+    """Starts, goals and the closed loop of the RK4 MPC run to convergence (200 iterations)."""
     x0 = _starts(4, 5)
     goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (4, 1))
+    return x0, goals, fly_many(x0, goals, 80, Q, RK4.replace(iterations=200))[:2]
+
+
+@pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
+def test_fixed_budget_close_to_converged_reference(mpc, converged):
+    """Realised cost within 10% of the RK4 MPC run to convergence (200 iterations)."""
+    x0, goals, (xr, ur) = converged
     xs, us, _ = fly_many(x0, goals, 80, Q, mpc)
-    xr, ur, _ = fly_many(x0, goals, 80, Q, RK4.replace(iterations=200))
     for i in range(4):
         c = float(closed_loop_cost(xs[i], us[i], goals[i]))
         c_ref = float(closed_loop_cost(xr[i], ur[i], goals[i]))

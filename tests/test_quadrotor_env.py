@@ -9,7 +9,7 @@ import pytest
 from jaxclass.policies import make_handcrafted
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams, step_batch
-from conftest import reset_batch
+from conftest import OPTIMISED, reset_batch
 
 P = EnvParams(max_targets=4, drone_model="quadrotor")
 
@@ -40,8 +40,10 @@ def test_same_policy_flies_both_drones_and_loses_little():
     policy = make_handcrafted(3.0)
     key = jax.random.PRNGKey(0)
     frac = {}
+    # whole episodes with the MPC in every step: runtime-bound, so XLA's full optimisation
+    episodes = jax.jit(run_episodes.__wrapped__, static_argnums=(1, 2, 3, 4), compiler_options=OPTIMISED)
     for model in ("first_order", "quadrotor"):
-        s = run_episodes(key, policy, P.replace(drone_model=model), 32)
+        s = episodes(key, policy, P.replace(drone_model=model), 32)
         frac[model] = float(np.sum(s["num_classified"]) / np.sum(s["num_targets"]))
     # measured: 1.00 first-order, 0.97 quadrotor (64 episodes)
     assert frac["first_order"] > 0.9 and frac["quadrotor"] > frac["first_order"] - 0.1, frac
