@@ -7,7 +7,9 @@ import pytest
 
 from jaxclass.mpc import (MPCParams, QuadrotorParams, closed_loop, closed_loop_cost, continuous, hover_state,
                           init_solver, mpc_step, solve, step, step_midpoint)
+from jaxclass.mpc.dynamics import INTEGRATORS
 from jaxclass.mpc.lqr import closed_loop_lqr
+from jaxclass.mpc.params import INTEGRATOR_NAMES
 
 Q, M = QuadrotorParams(), MPCParams()  # the default prediction model: midpoint
 RK4, MIDPOINT = M.replace(integrator="rk4"), M.replace(integrator="midpoint")  # the closed-loop bars hold for both
@@ -179,6 +181,7 @@ def test_non_finite_inputs_hover_and_keep_state():
 def test_bad_params():
     with pytest.raises(ValueError, match="MPCParams.horizon"):
         MPCParams(horizon=0)
+    assert tuple(INTEGRATORS) == INTEGRATOR_NAMES  # the names the check allows are the models there are
     with pytest.raises(ValueError, match=r"MPCParams.integrator must be one of \('rk4', 'midpoint'\), got 'euler'"):
         MPCParams(integrator="euler")
     with pytest.raises(ValueError, match="QuadrotorParams.max_vz"):
