@@ -66,7 +66,7 @@ def test_midpoint_and_rk4_have_their_orders():
     x64, u64 = np.asarray(x, np.float64), np.asarray(u, np.float64)
 
     def reference(h, n=2000):
-        q, y, d = QuadrotorParams(tau_l=h), x64.copy(), h / 2000
+        q, y, d = QuadrotorParams(tau_l=h), x64.copy(), h / n
         f = lambda y: _continuous_numpy(y, u64, q)
         for _ in range(n):
             k1 = f(y)
