@@ -11,7 +11,9 @@
     differentiates: for `attention` its batched form with one hand-written backward pass
     (`nets/attention_batched.py`). Timed beside it, the same policy in its two earlier forms:
     `attention-vmap` (`jax.vmap` of the per-observation policy, hand-written backward passes for
-    layer norm and attention only) and `attention-autodiff` (`jax.vmap`, autodiff throughout).
+    layer norm and attention only) and `attention-autodiff` (`jax.vmap`, autodiff throughout), and
+    `attention-bf16`, the batched form with `AttentionConfig(matmul_dtype="bfloat16")` (bfloat16
+    inputs to its 64-wide products, float32 accumulation; an opt-in training setting).
     Writes `benchmarks/results/nets_throughput-<backend>.json`.
 """
 
@@ -102,6 +104,8 @@ def matmul_gflops(seconds: float, n: int = 2048) -> float:
 
 def make(name: str):
     """(init, apply) of a network, or of the attention policy in an earlier form (module docstring)."""
+    if name == "attention-bf16":
+        return nets.make("attention", nets.AttentionConfig(matmul_dtype="bfloat16"))
     if name not in ("attention-vmap", "attention-autodiff"):
         return nets.make(name)
     init, apply = nets.make("attention")
@@ -150,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     if "attention" in names:
         i = names.index("attention") + 1
-        names[i:i] = ["attention-vmap", "attention-autodiff"]
+        names[i:i] = ["attention-bf16", "attention-vmap", "attention-autodiff"]
     for name in names:
         init, apply = make(name)
         params = init(jax.random.PRNGKey(0), D_IN)

@@ -9,6 +9,8 @@ Runs the CLI users run (`python -m jaxclass.train --preset paper --phases STEPS:
   cli-1device   one process, one XLA device on all cores (`--cpu-devices 1`: XLA's own threads);
   cli-default   the CLI's default: one process, one XLA CPU device per core (`--cpu-devices auto`);
   cli-Nproc     `--local-processes N`, N = the number of cores (jax.distributed over Gloo);
+  cli-bf16      the default with `--net matmul_dtype=bfloat16` (attention only: bfloat16 inputs to
+                the network's 64-wide products, an opt-in setting, docs/training.md);
 and, right after cli-default, times the compiled chunk that the default CLI runs
 (`jaxclass.train.build`, imported, not rebuilt, on the same devices, as many chunks as the CLI
 run times, total steps over total time) in this process, to check that the CLI's progress line
@@ -145,6 +147,9 @@ def main(argv: list[str] | None = None) -> int:
             ("cli-default", f"python -m jaxclass.train ... (default: {devices} CPU devices)", []),
             (f"cli-{args.processes}proc", f"python -m jaxclass.train ... --local-processes {args.processes}",
              ["--local-processes", str(args.processes)])]
+    if config.network == "attention":
+        runs.append(("cli-bf16", "python -m jaxclass.train ... --net matmul_dtype=bfloat16 (default devices)",
+                     ["--net", "matmul_dtype=bfloat16"]))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for name, what, extra in runs:

@@ -11,6 +11,12 @@ dW = x^T dy summed over batch and targets in one product, dx = dy W^T). Autodiff
 step 1.4-1.5x faster on one core of a 2-core CPU, 1.7x over plain autodiff (docs/nets.md). The
 learner uses it through `apply.batched` (`jaxclass.ppo.batch_apply`).
 
+`matmul_dtype="bfloat16"` (`AttentionConfig.matmul_dtype`, opt-in) rounds the inputs of the
+64-wide products (the two residual layers, PMA's key/value projection, their input-cotangent
+products and weight gradients) to bfloat16 and accumulates in float32 (AMX/AVX-512-BF16 CPUs and
+GPUs run these at about twice the float32 rate); the 9-wide input projection, the per-head
+attention products, the heads, softmaxes and layer norms stay float32.
+
 The gradient of the clipped log-std is passed where the raw value lies inside
 [log_std_min, log_std_max] (autodiff of `jnp.clip` gives 1/2 exactly at a bound, a set of
 measure zero). The gradient with respect to the features is returned as zero: the learner
@@ -32,35 +38,47 @@ def _sum_lead(x):
     return jnp.sum(x, axis=tuple(range(x.ndim - 1)))
 
 
-def _weight_grad(x, dy):
+def _cast(x, dtype):
+    return x if dtype == "float32" else x.astype(dtype)
+
+
+def _mm(x, w, dtype):
+    """x (..., i) @ w (i, o) with inputs rounded to `dtype`, accumulated in float32."""
+    if dtype == "float32":
+        return x @ w
+    return jnp.matmul(x.astype(dtype), w.astype(dtype), preferred_element_type=jnp.float32)
+
+
+def _weight_grad(x, dy, dtype="float32"):
     """x (..., i), dy (..., o) -> (i, o) = sum over all leading axes of x^T dy: one product."""
     lead = tuple(range(x.ndim - 1))
-    return jax.lax.dot_general(x, dy, ((lead, lead), ((), ())))
+    return jax.lax.dot_general(_cast(x, dtype), _cast(dy, dtype), ((lead, lead), ((), ())),
+                               preferred_element_type=jnp.float32)
 
 
-def _ln_res_ln(p, x):
+def _ln_res_ln(p, dtype, x):
     """LN(Res(LN(x))), Res(x) = x + ReLU(F(x)) (nets/blocks.py), with what its backward needs."""
     xh1, r1 = normalise(x, 1e-5)
     x1 = xh1 * p["ln_in"]["scale"] + p["ln_in"]["bias"]
-    z = x1 @ p["res"]["w"] + p["res"]["b"]
+    z = _mm(x1, p["res"]["w"], dtype) + p["res"]["b"]
     xh2, r2 = normalise(x1 + jax.nn.relu(z), 1e-5)
     return xh2 * p["ln_out"]["scale"] + p["ln_out"]["bias"], (xh1, r1, x1, z, xh2, r2)
 
 
-def _ln_res_ln_bwd(p, saved, dy):
+def _ln_res_ln_bwd(p, saved, dy, dtype):
     """(grads of the block's parameters, cotangent of its input)."""
     xh1, r1, x1, z, xh2, r2 = saved
     dr = normalise_bwd(dy * p["ln_out"]["scale"], xh2, r2)
     dz = jnp.where(z > 0, dr, 0.0)
-    dx1 = dr + dz @ p["res"]["w"].T
+    dx1 = dr + _mm(dz, p["res"]["w"].T, dtype)
     dx = normalise_bwd(dx1 * p["ln_in"]["scale"], xh1, r1)
     grads = {"ln_in": {"scale": _sum_lead(dx1 * xh1), "bias": _sum_lead(dx1)},
-             "res": {"w": _weight_grad(x1, dz), "b": _sum_lead(dz)},
+             "res": {"w": _weight_grad(x1, dz, dtype), "b": _sum_lead(dz)},
              "ln_out": {"scale": _sum_lead(dy * xh2), "bias": _sum_lead(dy)}}
     return grads, dx
 
 
-def _forward(params, features, mask, num_heads, log_std_min, log_std_max):
+def _forward(params, features, mask, num_heads, log_std_min, log_std_max, dtype):
     b, m, _ = features.shape
     sab, pma, heads = params["sab"], params["pma"], params["heads"]
     d = sab["q"]["w"].shape[1]
@@ -72,16 +90,16 @@ def _forward(params, features, mask, num_heads, log_std_min, log_std_max):
     qkv = features @ w_qkv + b_qkv
     q, k, v = (qkv[..., i * d:(i + 1) * d].reshape(b, m, num_heads, dh) for i in range(3))
     w1 = masked_softmax(jnp.einsum("bqhd,bkhd->bhqk", q, k) * s, mask[:, None, None, :])
-    x, block1 = _ln_res_ln(sab["out"], (q + jnp.einsum("bhqk,bkhd->bqhd", w1, v)).reshape(b, m, d))
+    x, block1 = _ln_res_ln(sab["out"], dtype, (q + jnp.einsum("bhqk,bkhd->bqhd", w1, v)).reshape(b, m, d))
     e1 = jnp.where(mask[..., None], x, 0.0)
     # PMA (eq. 4): query W_q^h v_s^h, keys and values affine maps of e1, then LN(Res(LN))
     seed = pma["seed"]
     qs = jnp.einsum("hd,hde->he", seed, pma["q"])
     w_kv = jnp.concatenate([pma["k"]["w"], pma["v"]["w"]], axis=1)
-    kv = e1 @ w_kv + jnp.concatenate([pma["k"]["b"], pma["v"]["b"]])
+    kv = _mm(e1, w_kv, dtype) + jnp.concatenate([pma["k"]["b"], pma["v"]["b"]])
     k2, v2 = kv[..., :d].reshape(b, m, num_heads, dh), kv[..., d:].reshape(b, m, num_heads, dh)
     w2 = masked_softmax(jnp.einsum("he,bkhe->bhk", qs, k2) * s, mask[:, None, :])
-    e2, block2 = _ln_res_ln(pma["out"], (seed[None] + jnp.einsum("bhk,bkhe->bhe", w2, v2)).reshape(b, d))
+    e2, block2 = _ln_res_ln(pma["out"], dtype, (seed[None] + jnp.einsum("bhk,bkhe->bhe", w2, v2)).reshape(b, d))
     # heads: mean, log-std, value in one product
     w_h = jnp.concatenate([heads["mean"]["w"], heads["log_std"]["w"], heads["value"]["w"]], axis=1)
     out = e2 @ w_h + jnp.concatenate([heads["mean"]["b"], heads["log_std"]["b"], heads["value"]["b"]])
@@ -90,18 +108,23 @@ def _forward(params, features, mask, num_heads, log_std_min, log_std_max):
     return (out[:, :3], jnp.clip(ls_raw, log_std_min, log_std_max), out[:, 6]), saved
 
 
-@functools.partial(jax.custom_vjp, nondiff_argnums=(3, 4, 5))
-def attention_batch(params, features, mask, num_heads: int, log_std_min: float, log_std_max: float):
-    """The attention policy over a batch: (mean (B, 3), log_std (B, 3), value (B,))."""
-    return _forward(params, features, mask, num_heads, log_std_min, log_std_max)[0]
+@functools.partial(jax.custom_vjp, nondiff_argnums=(3, 4, 5, 6))
+def attention_batch(params, features, mask, num_heads: int, log_std_min: float, log_std_max: float,
+                    matmul_dtype: str = "float32"):
+    """The attention policy over a batch: (mean (B, 3), log_std (B, 3), value (B,)).
+
+    `matmul_dtype` ("float32" or "bfloat16") is the input precision of the 64-wide products
+    (the residual layers, PMA's key/value projection, their backward products and weight
+    gradients); they accumulate in float32, and everything else stays float32."""
+    return _forward(params, features, mask, num_heads, log_std_min, log_std_max, matmul_dtype)[0]
 
 
-def _fwd(params, features, mask, num_heads, log_std_min, log_std_max):
-    out, saved = _forward(params, features, mask, num_heads, log_std_min, log_std_max)
+def _fwd(params, features, mask, num_heads, log_std_min, log_std_max, matmul_dtype="float32"):
+    out, saved = _forward(params, features, mask, num_heads, log_std_min, log_std_max, matmul_dtype)
     return out, (params, saved)
 
 
-def _bwd(num_heads, log_std_min, log_std_max, res, cotangents):
+def _bwd(num_heads, log_std_min, log_std_max, dtype, res, cotangents):
     params, (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw, w_kv, w_h) = res
     d_mean, d_log_std, d_value = cotangents
     b, m, _ = features.shape
@@ -116,20 +139,20 @@ def _bwd(num_heads, log_std_min, log_std_max, res, cotangents):
     g_heads = {name: {"w": dw_h[:, sl], "b": db_h[sl]}
                for name, sl in (("mean", slice(0, 3)), ("log_std", slice(3, 6)), ("value", slice(6, 7)))}
     # PMA
-    g_pma_out, dp = _ln_res_ln_bwd(pma["out"], block2, d_out @ w_h.T)
+    g_pma_out, dp = _ln_res_ln_bwd(pma["out"], block2, d_out @ w_h.T, dtype)
     dp = dp.reshape(b, num_heads, dh)
     dl2 = masked_softmax_bwd(jnp.einsum("bhe,bkhe->bhk", dp, v2), w2, s)
     dv2 = jnp.einsum("bhk,bhe->bkhe", w2, dp)
     dk2 = jnp.einsum("bhk,he->bkhe", dl2, qs)
     dqs = jnp.einsum("bhk,bkhe->he", dl2, k2)
     d_kv = jnp.concatenate([dk2.reshape(b, m, d), dv2.reshape(b, m, d)], axis=-1)
-    dw_kv, db_kv = _weight_grad(e1, d_kv), _sum_lead(d_kv)
+    dw_kv, db_kv = _weight_grad(e1, d_kv, dtype), _sum_lead(d_kv)
     g_pma = {"seed": jnp.sum(dp, axis=0) + jnp.einsum("he,hde->hd", dqs, pma["q"]),
              "q": jnp.einsum("hd,he->hde", pma["seed"], dqs),
              "k": {"w": dw_kv[:, :d], "b": db_kv[:d]}, "v": {"w": dw_kv[:, d:], "b": db_kv[d:]},
              "out": g_pma_out}
     # SAB
-    g_sab_out, de = _ln_res_ln_bwd(sab["out"], block1, jnp.where(mask[..., None], d_kv @ w_kv.T, 0.0))
+    g_sab_out, de = _ln_res_ln_bwd(sab["out"], block1, jnp.where(mask[..., None], _mm(d_kv, w_kv.T, dtype), 0.0), dtype)
     de = de.reshape(b, m, num_heads, dh)
     dl1 = masked_softmax_bwd(jnp.einsum("bqhd,bkhd->bhqk", de, v), w1, s)
     dq = de + jnp.einsum("bhqk,bkhd->bqhd", dl1, k)

@@ -22,6 +22,9 @@ from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.set_encoder import init_sab, sab
 
 
+MATMUL_DTYPES = ("float32", "bfloat16")
+
+
 @dataclasses.dataclass(frozen=True)
 class AttentionConfig:
     num_heads: int = 4
@@ -29,9 +32,15 @@ class AttentionConfig:
     log_std_init: float = -0.5  # initial std 0.61 on the [-1, 1] action box
     log_std_min: float = -5.0
     log_std_max: float = 1.0
+    # input precision of the batched form's 64-wide products (rollouts and the learner;
+    # float32 accumulation); the per-observation `apply` always computes in float32
+    matmul_dtype: str = "float32"
 
     def __post_init__(self):
         check_dims(self, "num_heads", "head_dim")
+        if self.matmul_dtype not in MATMUL_DTYPES:
+            raise ValueError(f"{type(self).__name__}.matmul_dtype must be one of {MATMUL_DTYPES}, "
+                             f"got {self.matmul_dtype!r}")
         if not self.log_std_min <= self.log_std_init <= self.log_std_max:
             raise ValueError(f"{type(self).__name__}.log_std_init must be in [log_std_min, log_std_max] = "
                              f"[{self.log_std_min}, {self.log_std_max}], got {self.log_std_init}")
@@ -80,7 +89,8 @@ def make_attention(config: AttentionConfig):
 
     def batched(params: dict, features: jnp.ndarray, mask: jnp.ndarray):
         """`apply` over a batch (features (B, M, d_in), mask (B, M)), one hand-written backward pass."""
-        return attention_batch(params, features, mask, config.num_heads, config.log_std_min, config.log_std_max)
+        return attention_batch(params, features, mask, config.num_heads, config.log_std_min, config.log_std_max,
+                               config.matmul_dtype)
 
     apply.batched = batched
     return init, apply
