@@ -33,7 +33,9 @@ class AttentionConfig:
     log_std_min: float = -5.0
     log_std_max: float = 1.0
     # input precision of the batched form's 64-wide products (rollouts and the learner;
-    # float32 accumulation); the per-observation `apply` always computes in float32
+    # float32 accumulation); the per-observation `apply` always computes in float32.
+    # "bfloat16" trains 1.14-1.17x faster here but ended the distill recipe 5-6 points behind
+    # float32 at 10-20 targets (docs/training.md): a speed/quality trade, off by default
     matmul_dtype: str = "float32"
 
     def __post_init__(self):
