@@ -29,3 +29,10 @@ def check_float(obj, name: str, lo: float, hi: float = math.inf, open_lo: bool =
     if not (math.isfinite(v) and (v > lo if open_lo else v >= lo) and (v < hi if open_hi else v <= hi)):
         raise ValueError(f"{cls}.{name} must be finite and in {'(' if open_lo else '['}{lo_text or lo}, {hi}"
                          f"{')' if open_hi else ']'}, got {v!r}")
+
+
+def check_choice(obj, name: str, choices: tuple) -> None:
+    """`obj.name` is one of `choices` (a setting that names a model, method or precision)."""
+    v = getattr(obj, name)
+    if v not in choices:
+        raise ValueError(f"{type(obj).__name__}.{name} must be one of {choices}, got {v!r}")

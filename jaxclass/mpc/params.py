@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from jaxclass.validate import check_float, check_int
+from jaxclass.validate import check_choice, check_float, check_int
 
 INTEGRATOR_NAMES = ("rk4", "midpoint")  # the keys of jaxclass.mpc.dynamics.INTEGRATORS
 
@@ -55,8 +55,7 @@ class MPCParams:
     integrator: str = "midpoint"
 
     def __post_init__(self):
-        if self.integrator not in INTEGRATOR_NAMES:
-            raise ValueError(f"MPCParams.integrator must be one of {INTEGRATOR_NAMES}, got {self.integrator!r}")
+        check_choice(self, "integrator", INTEGRATOR_NAMES)
         for name in ("horizon", "iterations"):
             check_int(self, name, 1, 10_000)
         check_float(self, "learning_rate", 0.0, open_lo=True)

@@ -20,6 +20,7 @@ from jaxclass.nets.config_checks import check_dims
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.set_encoder import init_sab, sab
+from jaxclass.validate import check_choice
 
 
 MATMUL_DTYPES = ("float32", "bfloat16")
@@ -40,9 +41,7 @@ class AttentionConfig:
 
     def __post_init__(self):
         check_dims(self, "num_heads", "head_dim")
-        if self.matmul_dtype not in MATMUL_DTYPES:
-            raise ValueError(f"{type(self).__name__}.matmul_dtype must be one of {MATMUL_DTYPES}, "
-                             f"got {self.matmul_dtype!r}")
+        check_choice(self, "matmul_dtype", MATMUL_DTYPES)
         if not self.log_std_min <= self.log_std_init <= self.log_std_max:
             raise ValueError(f"{type(self).__name__}.log_std_init must be in [log_std_min, log_std_max] = "
                              f"[{self.log_std_min}, {self.log_std_max}], got {self.log_std_init}")

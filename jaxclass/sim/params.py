@@ -15,7 +15,7 @@ import jax
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass import settings
 from jaxclass.features import NUM_FEATURES
-from jaxclass.validate import check_float, check_int
+from jaxclass.validate import check_choice, check_float, check_int
 from jaxclass.sim.goal_walkers import GoalWalkerParams
 from jaxclass.sim.social_forces import SocialForceParams
 
@@ -135,9 +135,7 @@ class EnvParams:
         check_float(self, "error_rate", 0.0, 1.0)
         check_float(self, "outside_penalty", 0.0, 1.0)
         check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
-        if self.observation_model not in OBSERVATION_MODELS:
-            raise ValueError(f"EnvParams.observation_model must be one of {OBSERVATION_MODELS}, "
-                             f"got {self.observation_model!r}")
+        check_choice(self, "observation_model", OBSERVATION_MODELS)
         if self.observation_model == "cnn":
             if self.pose_library:
                 raise ValueError("EnvParams.pose_library must be '' with observation_model='cnn' (the library "
@@ -154,14 +152,12 @@ class EnvParams:
         if not isinstance(self.pose_library, str):
             raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
                              f"got {self.pose_library!r}")
-        if self.dynamics not in DYNAMICS:
-            raise ValueError(f"EnvParams.dynamics must be one of {DYNAMICS}, got {self.dynamics!r}")
+        check_choice(self, "dynamics", DYNAMICS)
         if not isinstance(self.social, SocialForceParams):
             raise ValueError("EnvParams.social must be a SocialForceParams")
         if not isinstance(self.walkers, GoalWalkerParams):
             raise ValueError("EnvParams.walkers must be a GoalWalkerParams")
-        if self.drone_model not in DRONE_MODELS:
-            raise ValueError(f"EnvParams.drone_model must be one of {DRONE_MODELS}, got {self.drone_model!r}")
+        check_choice(self, "drone_model", DRONE_MODELS)
         if not isinstance(self.quad, QuadrotorParams) or not isinstance(self.mpc, MPCParams):
             raise ValueError("EnvParams.quad and EnvParams.mpc must be QuadrotorParams and MPCParams")
         ratio = self.dt / self.quad.tau_l
