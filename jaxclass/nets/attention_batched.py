@@ -38,21 +38,16 @@ def _sum_lead(x):
     return jnp.sum(x, axis=tuple(range(x.ndim - 1)))
 
 
-def _cast(x, dtype):
-    return x if dtype == "float32" else x.astype(dtype)
-
-
 def _mm(x, w, dtype):
     """x (..., i) @ w (i, o) with inputs rounded to `dtype`, accumulated in float32."""
-    if dtype == "float32":
-        return x @ w
     return jnp.matmul(x.astype(dtype), w.astype(dtype), preferred_element_type=jnp.float32)
 
 
 def _weight_grad(x, dy, dtype="float32"):
-    """x (..., i), dy (..., o) -> (i, o) = sum over all leading axes of x^T dy: one product."""
+    """x (..., i), dy (..., o) -> (i, o) = sum over all leading axes of x^T dy: one product, inputs
+    rounded to `dtype`, accumulated in float32."""
     lead = tuple(range(x.ndim - 1))
-    return jax.lax.dot_general(_cast(x, dtype), _cast(dy, dtype), ((lead, lead), ((), ())),
+    return jax.lax.dot_general(x.astype(dtype), dy.astype(dtype), ((lead, lead), ((), ())),
                                preferred_element_type=jnp.float32)
 
 
@@ -119,7 +114,7 @@ def attention_batch(params, features, mask, num_heads: int, log_std_min: float, 
     return _forward(params, features, mask, num_heads, log_std_min, log_std_max, matmul_dtype)[0]
 
 
-def _fwd(params, features, mask, num_heads, log_std_min, log_std_max, matmul_dtype="float32"):
+def _fwd(params, features, mask, num_heads, log_std_min, log_std_max, matmul_dtype):
     out, saved = _forward(params, features, mask, num_heads, log_std_min, log_std_max, matmul_dtype)
     return out, (params, saved)
 
