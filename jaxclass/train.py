@@ -56,7 +56,7 @@ def env_params_for(config: PPOConfig, phase: Phase) -> EnvParams:
 
 
 def updates_in(config: PPOConfig, phase: Phase) -> int:
-    return max(1, math.ceil(phase.steps / config.steps_per_update))
+    return config.updates_in(phase)
 
 
 def build(config: PPOConfig, phase: Phase):

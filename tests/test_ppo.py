@@ -3,11 +3,12 @@
 import jax
 import jax.numpy as jnp
 import numpy as np
+import optax
 import pytest
 
 import toy_env
 from jaxclass import nets
-from jaxclass.ppo import Batch, PPOConfig, gae, make_trainer, ppo_loss, update_kl_coef
+from jaxclass.ppo import Batch, Phase, PPOConfig, gae, make_optimizer, make_trainer, ppo_loss, update_kl_coef
 
 
 def _gae_python(r, v, nv, term, trunc, gamma, lam):
@@ -112,3 +113,61 @@ def test_learns_toy_env():
     assert np.nanmean(ret[-5:]) > np.nanmean(ret[:5]) + 3.0
     assert np.nanmean(ret[-5:]) > random_return + 5.0
     assert np.all(np.isfinite(m["loss"]))
+
+
+def _adam_step_sizes(config, steps):
+    """|update| of a one-parameter problem with a constant gradient over `steps` optimiser steps:
+    Adam's normalised step is 1 for a constant gradient, so each |update| is that step's learning rate."""
+    opt = make_optimizer(config)
+    params = {"w": jnp.zeros(())}
+    state = opt.init(params)
+    grads = {"w": jnp.float32(0.05)}  # under the clip norm 0.1: unclipped
+
+    def body(state, _):
+        upd, state = opt.update(grads, state, params)
+        return state, jnp.abs(upd["w"])
+
+    return np.asarray(jax.lax.scan(body, state, None, length=steps)[1])
+
+
+@pytest.mark.parametrize("schedule", ["linear", "cosine"])
+def test_learning_rate_schedule_by_hand(schedule):
+    # 2 phases of 3 and 2 updates, 4 minibatches x 2 epochs each: 40 optimiser steps in all
+    config = PPOConfig(phases=(Phase(3 * 64, 1, 2), Phase(2 * 64, 1, 1)), num_envs=8, rollout_steps=8,
+                       minibatch_size=16, num_epochs=2, learning_rate=1e-3, lr_schedule=schedule,
+                       lr_end_factor=0.1)
+    assert config.ppo_updates == 5
+    n = 40
+    frac = np.minimum(np.arange(n + 10), n) / n
+    if schedule == "linear":
+        want = 1e-3 * (1.0 - 0.9 * frac)
+    else:
+        want = 1e-3 * (0.1 + 0.9 * 0.5 * (1.0 + np.cos(np.pi * frac)))
+    got = _adam_step_sizes(config, n + 10)
+    np.testing.assert_allclose(got, want, rtol=2e-3)  # Adam's eps = 1e-5 against |g| = 0.05
+    assert got[-1] < 0.11e-3 and got[0] > 0.99e-3  # it did anneal, and stays at the end value
+
+
+def test_constant_learning_rate_keeps_its_optimiser_state():
+    config = PPOConfig(learning_rate=2e-4)
+    np.testing.assert_allclose(_adam_step_sizes(config, 5), 2e-4, rtol=2e-3)
+    # the state of earlier releases' checkpoints: clip, then Adam with no schedule counter
+    state = make_optimizer(config).init({"w": jnp.zeros(())})
+    plain = optax.chain(optax.clip_by_global_norm(0.1), optax.adam(2e-4, eps=1e-5)).init({"w": jnp.zeros(())})
+    assert jax.tree_util.tree_structure(state) == jax.tree_util.tree_structure(plain)
+
+
+def test_trainer_reports_the_scheduled_learning_rate():
+    config = PPOConfig(phases=(Phase(4 * 1024, 1, 1),), num_envs=32, rollout_steps=32, minibatch_size=256,
+                       num_epochs=2, learning_rate=1e-3, lr_schedule="linear", updates_per_chunk=4,
+                       randomize_beliefs=False)
+    _, m = _train(toy_env.reset, toy_env.step, config, 1)
+    np.testing.assert_allclose(m["learning_rate"], 1e-3 * (1.0 - np.arange(4) / 4), rtol=1e-5)
+    assert np.all(np.isfinite(m["loss"]))
+
+
+@pytest.mark.parametrize("field,value,match", [("lr_schedule", "exp", "lr_schedule must be one of"),
+                                               ("lr_end_factor", 1.5, "lr_end_factor")])
+def test_bad_learning_rate_schedule(field, value, match):
+    with pytest.raises(ValueError, match=match):
+        PPOConfig(**{field: value})

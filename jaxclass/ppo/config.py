@@ -9,7 +9,9 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from jaxclass.validate import check_float, check_int
+from jaxclass.validate import check_choice, check_float, check_int
+
+LR_SCHEDULES = ("constant", "linear", "cosine")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,6 +38,10 @@ class PPOConfig:
     minibatch_size: int = 256  # Table I
     num_epochs: int = 4
     learning_rate: float = 3e-4  # Table I
+    # learning rate over the PPO phases (not in the paper, docs/training.md "Learning-rate schedule"):
+    # "constant", or from learning_rate down to lr_end_factor * learning_rate at the last update
+    lr_schedule: str = "constant"
+    lr_end_factor: float = 0.0
     ent_coef: float = 0.001  # Table I
     max_grad_norm: float = 0.1  # Table I
     gamma: float = 0.99
@@ -81,6 +87,8 @@ class PPOConfig:
         for name in ("gamma", "gae_lambda"):
             check_float(self, name, 0.0, 1.0)
         check_float(self, "clip_eps", 0.0, 1.0, open_lo=True)
+        check_choice(self, "lr_schedule", LR_SCHEDULES)
+        check_float(self, "lr_end_factor", 0.0, 1.0)
         if not isinstance(self.randomize_beliefs, bool):
             raise ValueError(f"PPOConfig.randomize_beliefs must be a bool, got {self.randomize_beliefs!r}")
 
@@ -92,6 +100,15 @@ class PPOConfig:
     def num_minibatches(self) -> int:
         """Minibatches per epoch; the remainder of a shuffled batch is left out that epoch."""
         return self.steps_per_update // self.minibatch_size
+
+    def updates_in(self, phase: Phase) -> int:
+        """Updates that `phase` takes: its steps rounded up to whole updates."""
+        return max(1, math.ceil(phase.steps / self.steps_per_update))
+
+    @property
+    def ppo_updates(self) -> int:
+        """PPO updates over all phases (the learning-rate schedule's length)."""
+        return sum(self.updates_in(p) for p in self.phases)
 
     def replace(self, **changes) -> "PPOConfig":
         return dataclasses.replace(self, **changes)

@@ -82,8 +82,23 @@ def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer
     return jax.lax.scan(epoch, (params, opt_state), jax.random.split(key, config.num_epochs))
 
 
+def learning_rate(config: PPOConfig):
+    """The PPO learning rate: a float, or a schedule over optimiser steps (minibatches) that goes from
+    `learning_rate` to `lr_end_factor * learning_rate` over all PPO phases (`PPOConfig.ppo_updates`
+    updates of `num_epochs * num_minibatches` steps each) and stays there. A distillation stage
+    before PPO has its own optimiser and does not count."""
+    lr0, steps = config.learning_rate, config.ppo_updates * config.num_epochs * config.num_minibatches
+    if config.lr_schedule == "linear":
+        return optax.linear_schedule(lr0, lr0 * config.lr_end_factor, steps)
+    if config.lr_schedule == "cosine":
+        return optax.cosine_decay_schedule(lr0, steps, alpha=config.lr_end_factor)
+    return lr0
+
+
 def make_optimizer(config: PPOConfig) -> optax.GradientTransformation:
-    return optax.chain(optax.clip_by_global_norm(config.max_grad_norm), optax.adam(config.learning_rate, eps=1e-5))
+    """Global-norm clipping, then Adam (a constant learning rate keeps the state of earlier releases,
+    so their checkpoints resume)."""
+    return optax.chain(optax.clip_by_global_norm(config.max_grad_norm), optax.adam(learning_rate(config), eps=1e-5))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -118,7 +133,7 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
         step_batch = jax.vmap(step, in_axes=(0, 0, 0, None))
     check_shards(config, num_shards)
     n, t_len = config.num_envs // num_shards, config.rollout_steps
-    optimizer = make_optimizer(config)
+    optimizer, lr = make_optimizer(config), learning_rate(config)
     v_apply = batch_apply(apply)
 
     def init(key, params=None, opt_state=None, kl_coef=None, update=0, env_steps=0) -> TrainState:
@@ -173,7 +188,9 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
         aux = pmean(aux, axis_name)
         kl_last_epoch = jnp.mean(aux["kl"][-1])  # RLlib: the KL of the last pass over the batch
         metrics = jax.tree_util.tree_map(jnp.mean, aux)
+        steps_done = ts.update * config.num_epochs * config.num_minibatches  # the optimiser's step count
         metrics.update(kl_coef=ts.kl_coef, kl_last_epoch=kl_last_epoch,
+                       learning_rate=jnp.float32(lr(steps_done) if callable(lr) else lr),
                        **pmean(dict(reward_mean=jnp.mean(traj["reward"]), value_mean=jnp.mean(traj["value"]),
                                     action_std=jnp.mean(jnp.exp(traj["log_std"]))), axis_name))
         episodes = jnp.maximum(episode["episodes"], 1.0)
