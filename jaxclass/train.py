@@ -227,8 +227,7 @@ def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
                      if getattr(args, f.name) is not None}
         config = _with_network_change(config, overrides)
         network = config.get("network", PPOConfig.network)
-        if network not in nets.NETWORKS:
-            raise ValueError(f"PPOConfig.network must be one of {sorted(nets.NETWORKS)}, got {network!r}")
+        nets.check_network(network)
         env, net = EnvParams.from_dict(config.get("env", {})), nets.config_from_dict(network, config.get("network_config"))
         for text in args.env:
             env = assign_env(env, text)

@@ -25,8 +25,7 @@ class TrainConfig(PPOConfig):
 
     def __post_init__(self):
         super().__post_init__()
-        if self.network not in nets.NETWORKS:
-            raise ValueError(f"PPOConfig.network must be one of {sorted(nets.NETWORKS)}, got {self.network!r}")
+        nets.check_network(self.network)
         config_cls = nets.NETWORKS[self.network][0]
         if self.network_config is None:
             object.__setattr__(self, "network_config", config_cls())
@@ -68,8 +67,7 @@ class TrainConfig(PPOConfig):
         d = dict(d)
         env = EnvParams.from_dict(d.pop("env", {}))
         network = d.get("network", cls.network)
-        if not isinstance(network, str) or network not in nets.NETWORKS:
-            raise ValueError(f"PPOConfig.network must be one of {sorted(nets.NETWORKS)}, got {network!r}")
+        nets.check_network(network)
         network_config = nets.config_from_dict(network, d.pop("network_config", None))
         ppo = PPOConfig.from_dict(d)
         return cls.from_ppo(ppo, env=env, network_config=network_config)

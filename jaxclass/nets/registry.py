@@ -19,6 +19,12 @@ NETWORKS = {
 }
 
 
+def check_network(name) -> None:
+    """`name` (the `PPOConfig.network` setting) names a network here."""
+    if not isinstance(name, str) or name not in NETWORKS:
+        raise ValueError(f"PPOConfig.network must be one of {sorted(NETWORKS)}, got {name!r}")
+
+
 def default_config(name: str):
     return _lookup(name)[0]()
 
