@@ -16,7 +16,7 @@ from jaxclass.sim import EnvParams
 # under it drops below.
 THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "deepsets_distill": 95.0, "lstm": 17.0, "single_target": 92.0,
               "attention_cnn": 92.0}
-# today: attention 99.2, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8, attention_cnn 96.7
+# today: attention 100.0, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8, attention_cnn 96.7
 # (attention_cnn on the environment it records: the CNN-built pose library, ten classes)
 EPISODES = EnvParams(min_targets=5, max_targets=5)
 

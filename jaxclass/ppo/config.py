@@ -136,7 +136,9 @@ PRESETS = {
                          updates_per_chunk=10),
     "paper": PPOConfig(),
     # the recipe (docs/training.md, "Recipe"): DAgger from the shipped single-target network, then PPO
-    # with a light value loss; about 45 minutes per seed on one CPU core
-    "distill": PPOConfig(phases=(Phase(4_000_000, 1, 12),), num_envs=64, rollout_steps=64, num_epochs=4,
-                         updates_per_chunk=10, vf_coef=0.05, teacher="single_target", distill_steps=3_000_000),
+    # with a light value loss and a linearly decaying learning rate; about 30 minutes per seed on one
+    # CPU core (an Intel Xeon, two seeds side by side)
+    "distill": PPOConfig(phases=(Phase(8_000_000, 1, 12),), num_envs=64, rollout_steps=64, num_epochs=4,
+                         updates_per_chunk=10, vf_coef=0.05, lr_schedule="linear", teacher="single_target",
+                         distill_steps=3_000_000),
 }
