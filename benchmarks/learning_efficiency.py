@@ -212,7 +212,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.episodes < 1:
         ap.error(f"--episodes must be >= 1, got {args.episodes}")
     config = train.config_from_args(args, ap)
-    total = sum(train.updates_in(config, p) * config.steps_per_update for p in
+    total = sum(config.updates_in(p) * config.steps_per_update for p in
                 ((train.distill_phase(config),) if config.distill_steps else ()) + config.phases)
     try:
         eval_at = [int(float(x)) for x in args.eval_at.split(",") if x] or [total * k // 4 for k in (1, 2, 3)]

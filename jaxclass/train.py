@@ -55,10 +55,6 @@ def env_params_for(config: PPOConfig, phase: Phase) -> EnvParams:
     return as_train_config(config).env_for(phase)
 
 
-def updates_in(config: PPOConfig, phase: Phase) -> int:
-    return config.updates_in(phase)
-
-
 def build(config: PPOConfig, phase: Phase):
     """Jitted, seed-vmapped `(fresh, init, chunk)` of one PPO phase over all devices (cached: a
     resumed or repeated run in the same process reuses the compilations). `fresh(keys, params=None)`
@@ -319,7 +315,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
         metrics_path.unlink()
 
     stages = ((distill_phase(config),) if config.distill_steps else ()) + config.phases
-    total_planned = sum(updates_in(config, p) * config.steps_per_update for p in stages)
+    total_planned = sum(config.updates_in(p) * config.steps_per_update for p in stages)
     procs = f", {jax.process_count()} processes" if jax.process_count() > 1 else ""
     log(f"jaxclass.train: {config.network} policy, {config.num_seeds} seed(s), {total_planned:,} env steps "
         f"in {len(config.phases)} phase(s){f' after distilling {config.teacher!r}' if config.distill_steps else ''}, "
@@ -342,7 +338,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
     try:
         while phase_i < len(config.phases):
             phase, fresh, init, chunk = _stage(config, phase_i)
-            n_updates = updates_in(config, phase)
+            n_updates = config.updates_in(phase)
             if ts is None:
                 ts = fresh(seed_keys(config, phase_i))
             elif update_in_phase == 0 and phase_i == 0 and config.distill_steps:  # distilled: PPO's own optimiser
@@ -451,7 +447,7 @@ def plot_learning_curve(rows: list[dict], path: Path, config: PPOConfig) -> None
             ax.plot(xs[w - 1:], smooth, lw=2, label=f"running mean of {w} updates")
         edge = 0
         for p in ((distill_phase(config),) if config.distill_steps else ()) + config.phases[:-1]:
-            edge += updates_in(config, p) * config.steps_per_update
+            edge += config.updates_in(p) * config.steps_per_update
             ax.axvline(edge, color="grey", ls="--", lw=0.8)
         ax.set_xlabel("environment steps")
         ax.set_ylabel(label)
