@@ -97,8 +97,11 @@ def test_inputs_never_leave_the_box(mpc):
 
 @pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
 def test_reaches_static_goals_from_random_starts(mpc):
-    x0 = _starts(6, 2)
-    goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (6, 1))
+    """24 starts (4 seeds x 6): with the terminal term's floor at 0.01 the yaw input chattered near
+    the goal (up to 8 deg in the last second on 60 starts, on AMD and Intel CPUs alike); with the
+    default floor the worst of 60 starts was 0.8 deg and 8 mm (docs/mpc.md)."""
+    x0 = jnp.concatenate([_starts(6, s) for s in (2, 3, 4, 5)])
+    goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (24, 1))
     xs, _, _ = fly_many(x0, goals, 100, Q, mpc)  # 5 s; the drone itself integrates with RK4
     late = np.asarray(xs[:, 80:])  # the last second
     pos_err = np.linalg.norm(late[..., :3] - np.asarray(goals[:, None, :3]), axis=-1)
@@ -184,6 +187,8 @@ def test_bad_params():
     assert tuple(INTEGRATORS) == INTEGRATOR_NAMES  # the names the check allows are the models there are
     with pytest.raises(ValueError, match=r"MPCParams.integrator must be one of \('rk4', 'midpoint'\), got 'euler'"):
         MPCParams(integrator="euler")
+    with pytest.raises(ValueError, match=r"MPCParams.terminal_floor must be finite and in \(0.0, inf\]"):
+        MPCParams(terminal_floor=0.0)
     with pytest.raises(ValueError, match="QuadrotorParams.max_vz"):
         QuadrotorParams(max_vz=-1.0)
 

@@ -1,8 +1,8 @@
 """Cost of one input sequence (paper eq. 6 plus the documented tracking terms).
 
-    J = sum_k [ w_u ||u_k / u_max||^2 + w_track ||e_k||^2 ] + w_g ||e_N|| / ||e_0|| + w_vel ||v_N||^2
-with e = (p - p_goal, wrap(yaw - yaw_goal)) in m and rad. Norms are smoothed (sqrt(.. + 1e-6))
-so the gradient exists at the goal.
+    J = sum_k [ w_u ||u_k / u_max||^2 + w_track ||e_k||^2 ] + w_g ||e_N|| / max(||e_0||, floor) + w_vel ||v_N||^2
+with e = (p - p_goal, wrap(yaw - yaw_goal)) in m and rad, floor = `MPCParams.terminal_floor`.
+Norms are smoothed (sqrt(.. + 1e-6)) so the gradient exists at the goal.
 """
 
 from __future__ import annotations
@@ -40,5 +40,5 @@ def sequence_cost(us: jnp.ndarray, x0: jnp.ndarray, goal: jnp.ndarray, quad: Qua
     e0 = pose_error(x0, goal)
     smooth_norm = lambda v: jnp.sqrt(jnp.sum(v * v) + 1e-6)
     stage = mpc.w_u * jnp.sum(jnp.square(us / u_max)) + mpc.w_track * jnp.sum(jnp.square(e))
-    terminal = mpc.w_g * smooth_norm(e[-1]) / jnp.maximum(smooth_norm(e0), 1e-2)
+    terminal = mpc.w_g * smooth_norm(e[-1]) / jnp.maximum(smooth_norm(e0), mpc.terminal_floor)
     return stage + terminal + mpc.w_vel * jnp.sum(jnp.square(xs[-1, 3:6]))

@@ -49,6 +49,10 @@ class MPCParams:
     w_g: float = 10.0  # terminal cost, ||e_N|| / ||e_0|| (paper eq. 6)
     w_track: float = 1.0  # stage tracking cost ||e_k||^2 (position m, yaw rad): shapes the path
     w_vel: float = 1.0  # terminal velocity cost ||v_N||^2: arrive and stop
+    # floor of ||e_0|| in the normalised terminal term (m and rad combined): within it the term is
+    # w_g ||e_N|| / floor, absolute instead of scale-free, so it stops pulling as hard at 5 cm as at
+    # 5 m (a 0.01 floor made the yaw input chatter near the goal, up to 8 deg; docs/mpc.md)
+    terminal_floor: float = 1.0
     # the solver's prediction model: "midpoint" (RK2: half the model evaluations, so about half
     # the solve time, the same closed-loop accuracy) or "rk4" (the simulated drone's own
     # integrator, which the drone uses whatever this says; docs/mpc.md)
@@ -61,6 +65,7 @@ class MPCParams:
         check_float(self, "learning_rate", 0.0, open_lo=True)
         for name in ("w_u", "w_g", "w_track", "w_vel"):
             check_float(self, name, 0.0)
+        check_float(self, "terminal_floor", 0.0, open_lo=True)
 
     def replace(self, **changes) -> "MPCParams":
         return dataclasses.replace(self, **changes)
