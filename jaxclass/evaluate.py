@@ -10,8 +10,11 @@ target it sees, without the sequential memory: the distillation teacher) or a ru
 `python -m jaxclass.train` (its policy.npz); it acts with
 the mean of its Gaussian, and each training seed is evaluated on its own (mean and standard
 deviation across seeds; standard error across episodes). Metrics: % of targets classified at
-`--time-s` (75 s), % misclassified at the end, targets classified over time, unclassified
-targets observed simultaneously over time. Writes results.json, results.md and figures.
+`--time-s` (75 s), % classified with the *right* label at that time (`pct_correct_at_t`: what
+counts wherever the detector can be wrong, as with `--observation-model cnn`) and with a wrong
+one (`pct_misclassified_at_t`), % misclassified at the end, targets classified (and classified
+right) over time, unclassified targets observed simultaneously over time. Writes results.json,
+results.md and figures.
 
 The environment is the one the (first) trained policy was trained on, as its policy file records
 it (arena, classes, dynamics, drone model, pose library, ...), with the grid's target counts;
@@ -46,15 +49,27 @@ class UsageError(ValueError):
     pass
 
 
-def cell_metrics(classified_series, num_targets, num_misclassified, observed_series, t_index: int) -> dict:
-    """Metrics of one method in one cell from per-episode arrays (NumPy; see module docstring)."""
+def _stderr(x: np.ndarray) -> float:
+    return float(np.std(x, ddof=1) / np.sqrt(len(x))) if len(x) > 1 else 0.0
+
+
+def cell_metrics(classified_series, num_targets, num_misclassified, observed_series, t_index: int,
+                 misclassified_series) -> dict:
+    """Metrics of one method in one cell from per-episode arrays (NumPy; see module docstring).
+    Series are (episodes, steps); a right label is a classified target whose label is its class,
+    so right = classified - misclassified at every step (labels are final once classified)."""
     frac_t = classified_series[:, t_index] / num_targets
-    n = len(frac_t)
+    wrong_t = misclassified_series[:, t_index] / num_targets
+    right_t = frac_t - wrong_t
     return {
         "pct_classified_at_t": 100.0 * float(np.mean(frac_t)),
-        "pct_classified_at_t_stderr": 100.0 * float(np.std(frac_t, ddof=1) / np.sqrt(n)) if n > 1 else 0.0,
+        "pct_classified_at_t_stderr": 100.0 * _stderr(frac_t),
+        "pct_correct_at_t": 100.0 * float(np.mean(right_t)),
+        "pct_correct_at_t_stderr": 100.0 * _stderr(right_t),
+        "pct_misclassified_at_t": 100.0 * float(np.sum(misclassified_series[:, t_index]) / np.sum(num_targets)),
         "pct_misclassified": 100.0 * float(np.sum(num_misclassified) / np.sum(num_targets)),
         "classified_over_time": np.mean(classified_series, axis=0).tolist(),
+        "correct_over_time": np.mean(classified_series - misclassified_series, axis=0).tolist(),
         "observed_over_time": np.mean(observed_series, axis=0).tolist(),
     }
 
@@ -94,11 +109,15 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
             for pol in seeds:
                 s = {k: np.asarray(v) for k, v in run_episodes(key, pol, params, episodes, True).items()}
                 per_seed.append(cell_metrics(s["classified_series"], s["num_targets"], s["num_misclassified"],
-                                             s["observed_series"], t_index))
+                                             s["observed_series"], t_index, s["misclassified_series"]))
             pct = [m["pct_classified_at_t"] for m in per_seed]
+            right = [m["pct_correct_at_t"] for m in per_seed]
+            mean_of = lambda k: float(np.mean([m[k] for m in per_seed]))
             agg = dict(per_seed[0], pct_classified_at_t=float(np.mean(pct)),
                        pct_classified_at_t_seed_std=float(np.std(pct)), seeds=len(per_seed),
-                       pct_misclassified=float(np.mean([m["pct_misclassified"] for m in per_seed])))
+                       pct_correct_at_t=float(np.mean(right)), pct_correct_at_t_seed_std=float(np.std(right)),
+                       pct_misclassified_at_t=mean_of("pct_misclassified_at_t"),
+                       pct_misclassified=mean_of("pct_misclassified"))
             results["methods"].setdefault(name, {}).setdefault(dyn, {})[str(n)] = agg
         done = ci + 1
         eta = (time.perf_counter() - t0) / done * (len(cells) - done)
@@ -128,6 +147,30 @@ def merge_results(parts: list[dict]) -> dict:
     return merged
 
 
+def results_tables(results: dict) -> list[str]:
+    """results.md's lines: per dynamics, % classified at t and % classified with the right label
+    at t (± standard error across episodes), with % misclassified at t and at the end (mean over
+    the cells)."""
+    t, targets = results["time_s"], results["targets"]
+    lines = [f"{results['episodes']} episodes per cell, {results['drone']} drone; ± standard error across episodes. "
+             f"Right = classified with the true label; wrong = classified with another label (final).", ""]
+    fmt = lambda c, k: f"{c[k]:.1f} ± {c[k + '_stderr']:.1f}" if k in c else "–"
+    mean_over = lambda cells, k: (f"{np.mean([cells[str(n)][k] for n in targets]):.2f}"
+                                  if all(k in cells[str(n)] for n in targets) else "–")
+    for dyn in results["dynamics"]:
+        for key, what in (("pct_classified_at_t", "classified"), ("pct_correct_at_t", "classified right")):
+            lines += [f"### {dyn}: % of targets {what} at {t:g} s", "",
+                      "| method | " + " | ".join(str(n) for n in targets) + f" | wrong at {t:g} s % | wrong at end % |",
+                      "|---" * (len(targets) + 3) + "|"]
+            for name, by_dyn in results["methods"].items():
+                cells = by_dyn[dyn]
+                row = [fmt(cells[str(n)], key) for n in targets]
+                lines.append(f"| {name} | " + " | ".join(row) + f" | {mean_over(cells, 'pct_misclassified_at_t')} | "
+                             f"{mean_over(cells, 'pct_misclassified')} |")
+            lines.append("")
+    return lines
+
+
 def write_outputs(results: dict, out: Path) -> None:
     import matplotlib
 
@@ -136,39 +179,34 @@ def write_outputs(results: dict, out: Path) -> None:
 
     out.mkdir(parents=True, exist_ok=True)
     (out / "results.json").write_text(json.dumps(results, indent=1))
-    lines = [f"% of targets classified at {results['time_s']:g} s ({results['episodes']} episodes per cell, "
-             f"{results['drone']} drone; ± standard error across episodes)", ""]
-    for dyn in results["dynamics"]:
-        lines += [f"### {dyn}", "", "| method | " + " | ".join(str(n) for n in results["targets"]) + " | misclassified % |",
-                  "|---" * (len(results["targets"]) + 2) + "|"]
-        for name, by_dyn in results["methods"].items():
-            cells = by_dyn[dyn]
-            row = [f"{cells[str(n)]['pct_classified_at_t']:.1f} ± {cells[str(n)]['pct_classified_at_t_stderr']:.1f}"
-                   for n in results["targets"]]
-            mis = np.mean([cells[str(n)]["pct_misclassified"] for n in results["targets"]])
-            lines.append(f"| {name} | " + " | ".join(row) + f" | {mis:.2f} |")
-        lines.append("")
-    (out / "results.md").write_text("\n".join(lines))
-    fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4), squeeze=False,
-                             constrained_layout=True)
-    for ax, dyn in zip(axes[0], results["dynamics"]):
-        for name, by_dyn in results["methods"].items():
-            y = [by_dyn[dyn][str(n)]["pct_classified_at_t"] for n in results["targets"]]
-            e = [by_dyn[dyn][str(n)]["pct_classified_at_t_stderr"] for n in results["targets"]]
-            ax.errorbar(results["targets"], y, yerr=e, marker="o", capsize=3, label=name)
-        ax.axvline(12, color="grey", ls=":", lw=1)  # the largest count seen in training (paper preset)
-        ax.set_title(dyn)
-        ax.set_xlabel("number of targets")
-        ax.set_ylabel(f"% classified at {results['time_s']:g} s")
-        ax.set_ylim(0, 100)
-        ax.grid(alpha=0.3)
-    axes[0][0].legend()
-    fig.savefig(out / "pct_classified_vs_targets.png", dpi=100)
-    plt.close(fig)
+    (out / "results.md").write_text("\n".join(results_tables(results)))
+    for key, label in (("pct_classified_at_t", "classified"), ("pct_correct_at_t", "classified right")):
+        if not all(key in c for by_dyn in results["methods"].values() for cells in by_dyn.values()
+                   for c in cells.values()):
+            continue  # a merged result from before the right-label metric
+        fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4),
+                                 squeeze=False, constrained_layout=True)
+        for ax, dyn in zip(axes[0], results["dynamics"]):
+            for name, by_dyn in results["methods"].items():
+                y = [by_dyn[dyn][str(n)][key] for n in results["targets"]]
+                e = [by_dyn[dyn][str(n)][key + "_stderr"] for n in results["targets"]]
+                ax.errorbar(results["targets"], y, yerr=e, marker="o", capsize=3, label=name)
+            ax.axvline(12, color="grey", ls=":", lw=1)  # the largest count seen in training (paper preset)
+            ax.set_title(dyn)
+            ax.set_xlabel("number of targets")
+            ax.set_ylabel(f"% {label} at {results['time_s']:g} s")
+            ax.set_ylim(0, 100)
+            ax.grid(alpha=0.3)
+        axes[0][0].legend()
+        fig.savefig(out / f"{key.replace('_at_t', '')}_vs_targets.png", dpi=100)
+        plt.close(fig)
     n30 = 30 if 30 in results["targets"] else max(results["targets"])
     for key, label, fname in (("observed_over_time", "unclassified targets observed simultaneously",
                                "simultaneous_observations"),
-                              ("classified_over_time", "targets classified", "classification_speed")):
+                              ("classified_over_time", "targets classified", "classification_speed"),
+                              ("correct_over_time", "targets classified right", "right_label_speed")):
+        if not all(key in by_dyn[dyn][str(n30)] for by_dyn in results["methods"].values() for dyn in results["dynamics"]):
+            continue
         fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4),
                                  squeeze=False, constrained_layout=True)
         for ax, dyn in zip(axes[0], results["dynamics"]):

@@ -28,7 +28,9 @@ def run_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes
     episode_return, terminated, max_simultaneous (most unclassified targets observed in one step).
     With `series`, also per step (num_episodes, max_steps): `classified_series` (classified so far,
     held after the end), `observed_series` (unclassified targets observed that step, 0 after the
-    end), and `initial_target_pos` (num_episodes, M, 2) to check that methods share episodes.
+    end), `misclassified_series` (classified with a wrong label so far, held after the end; a
+    classified label is final, so it never decreases) and `initial_target_pos` (num_episodes, M, 2)
+    to check that methods share episodes.
     """
 
     init, act = as_stateful(policy)
@@ -81,7 +83,8 @@ def _episodes(key, init, act, params: EnvParams, num_episodes: int, series: bool
             stats = keep(stats, new_stats)
             step_out = None
             if series:
-                step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]))
+                step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]),
+                            stats["num_misclassified"])
             # after the end the state is frozen and the policy's actions no longer count
             return (state, nxt_obs, done | term | trunc, stats, memory), step_out
 
@@ -98,7 +101,7 @@ def _episodes(key, init, act, params: EnvParams, num_episodes: int, series: bool
         (_, _, _, stats, _), per_step = jax.lax.scan(body, carry, jax.random.split(k_run, params.max_steps))
         if series:
             stats = dict(stats, classified_series=per_step[0], observed_series=per_step[1],
-                         initial_target_pos=state.target_pos)
+                         misclassified_series=per_step[2], initial_target_pos=state.target_pos)
         return stats
 
     return jax.vmap(one)(jax.random.split(key, num_episodes))

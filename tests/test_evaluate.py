@@ -15,13 +15,39 @@ from jaxclass.sim import EnvParams
 def test_cell_metrics_by_hand():
     classified = np.array([[0, 1, 2, 2], [0, 0, 1, 3]])  # 2 episodes x 4 steps
     observed = np.array([[1, 2, 0, 0], [0, 1, 1, 2]])
-    m = evaluate.cell_metrics(classified, np.array([2, 4]), np.array([0, 1]), observed, t_index=2)
+    wrong = np.array([[0, 1, 1, 1], [0, 0, 0, 1]])  # episode 1's first label is wrong; episode 2's 3rd
+    m = evaluate.cell_metrics(classified, np.array([2, 4]), np.array([1, 1]), observed, t_index=2,
+                              misclassified_series=wrong)
     # at step index 2: 2/2 and 1/4 classified -> mean 62.5%; stderr = std([1, .25], ddof=1)/sqrt(2)
     assert m["pct_classified_at_t"] == pytest.approx(62.5)
     assert m["pct_classified_at_t_stderr"] == pytest.approx(100 * np.std([1, 0.25], ddof=1) / np.sqrt(2))
-    assert m["pct_misclassified"] == pytest.approx(100 * 1 / 6)
+    # right at index 2: (2 - 1)/2 and (1 - 0)/4 -> mean 37.5%; wrong at index 2: 1 of 6 targets
+    assert m["pct_correct_at_t"] == pytest.approx(37.5)
+    assert m["pct_correct_at_t_stderr"] == pytest.approx(100 * np.std([0.5, 0.25], ddof=1) / np.sqrt(2))
+    assert m["pct_misclassified_at_t"] == pytest.approx(100 * 1 / 6)
+    assert m["pct_misclassified"] == pytest.approx(100 * 2 / 6)
     assert m["classified_over_time"] == [0.0, 0.5, 1.5, 2.5]
+    assert m["correct_over_time"] == [0.0, 0.0, 1.0, 1.5]
     assert m["observed_over_time"] == [0.5, 1.5, 0.5, 1.0]
+
+
+@pytest.mark.parametrize("error_rate", [0.0, 1.0])
+def test_right_labels_on_episodes_whose_readings_are_all_right_or_all_wrong(error_rate):
+    """Two classes: with error_rate 1 every reading points to the other class, so every target
+    classified is classified wrong (0% right); with 0 none is."""
+    p = EnvParams(min_targets=3, max_targets=3, max_steps=80, error_rate=error_rate)
+    s = {k: np.asarray(v) for k, v in run_episodes(jax.random.PRNGKey(7), handcrafted, p, 6, True).items()}
+    assert s["classified_series"][:, -1].sum() >= 6  # the check means something: targets were classified
+    m = evaluate.cell_metrics(s["classified_series"], s["num_targets"], s["num_misclassified"], s["observed_series"],
+                              p.max_steps - 1, s["misclassified_series"])
+    np.testing.assert_array_equal(s["misclassified_series"][:, -1], s["num_misclassified"])
+    assert np.all(np.diff(s["misclassified_series"], axis=1) >= 0)
+    if error_rate == 1.0:
+        np.testing.assert_array_equal(s["misclassified_series"], s["classified_series"])
+        assert m["pct_correct_at_t"] == 0.0 and m["pct_misclassified_at_t"] == m["pct_classified_at_t"] > 0
+    else:
+        assert s["misclassified_series"].max() == 0
+        assert m["pct_correct_at_t"] == m["pct_classified_at_t"] > 0
 
 
 def test_methods_share_episodes():
@@ -51,8 +77,11 @@ def test_cli_with_builtin_and_trained_policies(tmp_path):
     assert set(res["methods"]) == {"random", "handcrafted", "run"}
     cell = res["methods"]["handcrafted"]["constant_velocity"]["1"]
     assert len(cell["classified_over_time"]) == EnvParams().max_steps
-    for name in ("results.md", "pct_classified_vs_targets.png", "simultaneous_observations_2_targets.png",
-                 "classification_speed_2_targets.png"):
+    assert len(cell["correct_over_time"]) == EnvParams().max_steps and "pct_correct_at_t_stderr" in cell
+    assert "% of targets classified right at 10 s" in (out / "results.md").read_text()
+    for name in ("results.md", "pct_classified_vs_targets.png", "pct_correct_vs_targets.png",
+                 "simultaneous_observations_2_targets.png", "classification_speed_2_targets.png",
+                 "right_label_speed_2_targets.png"):
         assert (out / name).exists(), name
 
 
