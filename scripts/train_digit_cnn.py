@@ -56,14 +56,32 @@ def pose(key, d_range=(1.5, 15.0), o_range=math.pi):
     return jnp.concatenate([pos0[None], others]), jnp.concatenate([h0[None], heads]), active, o
 
 
-def sample_batch(key, images, labels, batch: int):
-    """Crops (B, S, S) of the target read and labels (B,): the digit, or 10 for "no digit"."""
+def jitter(key, image, rot_deg=12.0, scale=0.1, shift_px=0.6):
+    """The 8x8 digit under a random small rotation, scale and shift (bilinear, ink 0 outside): more
+    handwriting variety from few images (1,077 to train on)."""
+    k = jax.random.split(key, 3)
+    a = jnp.radians(jax.random.uniform(k[0], (), minval=-rot_deg, maxval=rot_deg))
+    s = jax.random.uniform(k[1], (), minval=1.0 - scale, maxval=1.0 + scale)
+    t = jax.random.uniform(k[2], (2,), minval=-shift_px, maxval=shift_px)
+    r, c = jnp.meshgrid(jnp.arange(8.0) - 3.5, jnp.arange(8.0) - 3.5, indexing="ij")
+    src_r = (jnp.cos(a) * r - jnp.sin(a) * c) / s + 3.5 + t[0]
+    src_c = (jnp.sin(a) * r + jnp.cos(a) * c) / s + 3.5 + t[1]
+    return jax.scipy.ndimage.map_coordinates(image, [src_r, src_c], order=1, mode="constant", cval=0.0)
+
+
+def sample_batch(key, images, labels, batch: int, augment: bool = False):
+    """Crops (B, S, S) of the target read and labels (B,): the digit, or 10 for "no digit". With
+    `augment`, each digit is jittered (`jitter`) and the sensor noise scaled by U(0.6, 1.5)."""
     def one(k):
-        k_pose, k_img, k_noise = jax.random.split(k, 3)
+        k_pose, k_img, k_noise, k_aug = jax.random.split(k, 4)
         pos, heading, active, o = pose(k_pose)
         idx = jax.random.randint(k_img, (M,), 0, images.shape[0])
         noise = jax.random.normal(k_noise, (M, ENV.crop_px, ENV.crop_px))
-        crops, info = render_crops(jnp.zeros(2), jnp.asarray(0.0), pos, heading, images[idx], active, noise, ENV)
+        digits = images[idx]
+        if augment:
+            digits = jax.vmap(jitter)(jax.random.split(k_aug, M), digits)
+            noise = noise * jax.random.uniform(jax.random.fold_in(k_aug, 1), (), minval=0.6, maxval=1.5)
+        crops, info = render_crops(jnp.zeros(2), jnp.asarray(0.0), pos, heading, digits, active, noise, ENV)
         readable = (jnp.abs(o) < 0.5 * math.pi) & (info["plate_visible"][0] > 0.3) & info["valid"][0]
         return crops[0], jnp.where(readable, labels[idx[0]], 10)
     return jax.vmap(one)(jax.random.split(key, batch))
@@ -106,9 +124,18 @@ def main(argv=None) -> int:
     ap.add_argument("--lr", type=float, default=2e-3)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=WEIGHTS_FILE)
+    ap.add_argument("--channels", default="16,32", help="channels of the two conv layers")
+    ap.add_argument("--hidden", type=int, default=64)
+    ap.add_argument("--augment", action=argparse.BooleanOptionalAction, default=True,
+                    help="jitter the digits and the sensor noise level (default on)")
+    ap.add_argument("--val-per-class", type=int, default=20,
+                    help="training images per class kept out for calibration (scripts/calibrate_digit_cnn.py); 0: none")
     args = ap.parse_args(argv)
-    config = CNNConfig(crop_px=ENV.crop_px)
-    images, labels = (jnp.asarray(x) for x in train_set())
+    config = CNNConfig(crop_px=ENV.crop_px, channels=tuple(int(c) for c in args.channels.split(",")),
+                       hidden=args.hidden)
+    split = "fit" if args.val_per_class else "all"
+    images, labels = (jnp.asarray(x) for x in train_set(split, args.val_per_class or 20))
+    print(f"training on {len(labels)} images ({split} split), augment={args.augment}, {config}", flush=True)
     key = jax.random.PRNGKey(args.seed)
     params = init_cnn(jax.random.fold_in(key, 0), config)
     opt = optax.adam(optax.cosine_decay_schedule(args.lr, args.steps, 0.05))
@@ -116,7 +143,7 @@ def main(argv=None) -> int:
 
     @jax.jit
     def update(params, opt_state, k):
-        crops, target = sample_batch(k, images, labels, args.batch)
+        crops, target = sample_batch(k, images, labels, args.batch, args.augment)
         def loss_fn(p):
             logp = jax.nn.log_softmax(cnn_logits(p, crops))
             return -jnp.mean(jnp.take_along_axis(logp, target[:, None], -1))
@@ -134,6 +161,7 @@ def main(argv=None) -> int:
                            jax.random.PRNGKey(1234))
     meta = {"command": "python scripts/train_digit_cnn.py " + " ".join(argv or sys.argv[1:]), "steps": args.steps,
             "batch": args.batch, "lr": args.lr, "seed": args.seed, "train_wall_s": round(wall, 1),
+            "augment": args.augment, "split": split, "val_per_class": args.val_per_class,
             "env": {k: getattr(ENV, k) for k in ("crop_px", "camera_blur_px", "sensor_noise", "focal_px",
                                                  "drone_altitude", "camera_pitch", "target_radius")},
             "test_accuracy": table,

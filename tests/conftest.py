@@ -80,6 +80,8 @@ def make_state(params: EnvParams, drone_pos=(25.0, 25.0), drone_yaw=0.0, targets
         measurement=jnp.full((m, c), 1.0 / c),
         quad_state=jnp.concatenate([jnp.asarray(drone_pos, jnp.float32), jnp.array([params.drone_altitude]),
                                     jnp.zeros(5), jnp.asarray(drone_yaw, jnp.float32)[None]]),
+        last_view=jnp.zeros((m, 2), jnp.float32),
+        view_seen=jnp.zeros(m, dtype=bool),
         mpc_z=jnp.zeros((params.mpc_horizon, 4), jnp.float32),
         time_step=jnp.zeros((), jnp.int32),
         episode_return=jnp.zeros((), jnp.float32),

@@ -24,7 +24,7 @@ import jax.numpy as jnp
 import numpy as np
 
 from jaxclass.files import ArtifactError, load_tree, read_meta
-from jaxclass.validate import check_int
+from jaxclass.validate import check_float, check_int
 
 WEIGHTS_FILE = Path(__file__).with_name("cnn_weights.npz")
 
@@ -35,8 +35,12 @@ class CNNConfig:
     channels: tuple = (16, 32)
     hidden: int = 64
     num_classes: int = 10  # digits; the network has one more output, "no digit" (the last)
+    # softmax temperature fitted on the calibration split (scripts/calibrate_digit_cnn.py;
+    # jaxclass.perception.calibration); 1: uncalibrated. Used unless EnvParams.cnn_calibrated=False.
+    temperature: float = 1.0
 
     def __post_init__(self):
+        check_float(self, "temperature", 0.0, 1000.0, open_lo=True)
         check_int(self, "crop_px", 4, 128)
         check_int(self, "hidden", 1, 4096)
         check_int(self, "num_classes", 2, 1000)

@@ -30,10 +30,26 @@ def test_images() -> np.ndarray:
     return (_load()["test_images"] / INK_MAX).astype(np.float32)
 
 
-def train_set() -> tuple[np.ndarray, np.ndarray]:
-    """(N, 8, 8) float32 ink in [0, 1] and (N,) int32 labels: the CNN's training images."""
+def train_set(split: str = "all", val_per_class: int = 20) -> tuple[np.ndarray, np.ndarray]:
+    """(N, 8, 8) float32 ink in [0, 1] and (N,) int32 labels: the CNN's training images.
+
+    `split`: "all" (1197 images), or "val" (the last `val_per_class` images of each class, in the
+    file's order: the calibration split, which neither trains the CNN nor is carried by a target)
+    and "fit" (the rest: what the CNN trains on when it is calibrated)."""
     d = _load()
-    return (d["train_images"] / INK_MAX).astype(np.float32), d["train_labels"].astype(np.int32)
+    images, labels = (d["train_images"] / INK_MAX).astype(np.float32), d["train_labels"].astype(np.int32)
+    if split == "all":
+        return images, labels
+    if split not in ("fit", "val"):
+        raise ValueError(f"train_set: split must be 'all', 'fit' or 'val', got {split!r}")
+    val = np.zeros(len(labels), bool)
+    for c in range(NUM_DIGITS):
+        idx = np.flatnonzero(labels == c)
+        if not 0 < val_per_class < len(idx):
+            raise ValueError(f"train_set: val_per_class must be in [1, {len(idx) - 1}], got {val_per_class}")
+        val[idx[-val_per_class:]] = True
+    keep = val if split == "val" else ~val
+    return images[keep], labels[keep]
 
 
 def images_per_class() -> int:

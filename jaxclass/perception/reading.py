@@ -33,7 +33,7 @@ def _model(path: str, crop_px: int, num_classes: int):
                          f"{config.crop_px} px crops")
     if config.num_classes < num_classes:
         raise ArtifactError(f"EnvParams.num_classes is {num_classes} but the CNN reads {config.num_classes} classes")
-    return params
+    return params, config.temperature
 
 
 def check_cnn(params: EnvParams) -> None:
@@ -61,10 +61,17 @@ def reading_from_probs(probs: jnp.ndarray, detected: jnp.ndarray, num_classes: i
     return jnp.where(detected[:, None], reading, 1.0 / c), detected
 
 
+def temperature(params: EnvParams) -> float:
+    """The softmax temperature in effect: the weights' fitted calibration (`CNNConfig.temperature`,
+    unless `EnvParams.cnn_calibrated` is False) times `EnvParams.cnn_temperature`."""
+    fitted = _model(params.cnn_weights, params.crop_px, params.num_classes)[1]
+    return (fitted if params.cnn_calibrated else 1.0) * params.cnn_temperature
+
+
 def cnn_probs(crops: jnp.ndarray, params: EnvParams) -> jnp.ndarray:
     """Softmax (M, C + 1) of the CNN over the episode's C digits and "no digit", for crops (M, S, S)."""
-    weights = _model(params.cnn_weights, params.crop_px, params.num_classes)
-    logits = cnn_logits(weights, crops) / params.cnn_temperature
+    weights = _model(params.cnn_weights, params.crop_px, params.num_classes)[0]
+    logits = cnn_logits(weights, crops) / temperature(params)
     return jax.nn.softmax(jnp.concatenate([logits[..., :params.num_classes], logits[..., -1:]], -1), axis=-1)
 
 

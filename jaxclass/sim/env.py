@@ -14,6 +14,7 @@ import jax.numpy as jnp
 
 from jaxclass.sim.classifier import classify
 from jaxclass.sim.conflation import conflate
+from jaxclass.sim.fusion import fusion_weight, view_of
 from jaxclass.sim.drone import (
     fly_quadrotor,
     move_drone,
@@ -86,7 +87,12 @@ def transition(
     probs, detected = classify(drone_pos, drone_yaw, pos, heading, state.target_class, state.active, noise.wrong_u,
                                params, state.target_image, noise.pixel)
     fuse = state.active & ~state.classified
-    belief = jnp.where(fuse[:, None], conflate(state.belief, probs), state.belief)
+    view = view_of(drone_pos, pos, heading)
+    weight = fusion_weight(view, state.last_view, state.view_seen, params)
+    belief = jnp.where(fuse[:, None], conflate(state.belief, probs, weight), state.belief)
+    fused = fuse & detected
+    last_view = jnp.where(fused[:, None], view, state.last_view)
+    view_seen = state.view_seen | fused
     classified = state.classified | (state.active & (jnp.max(belief, axis=-1) > params.b_max))
     r = reward_fn(state.belief, belief, state.classified, classified, state.active, d_body, dyaw, params)
     t = state.time_step + 1
@@ -105,6 +111,8 @@ def transition(
         belief=belief,
         classified=classified,
         measurement=probs,
+        last_view=last_view,
+        view_seen=view_seen,
         time_step=t,
         episode_return=state.episode_return + r,
     )

@@ -22,6 +22,7 @@ from jaxclass.sim.social_forces import SocialForceParams
 DRONE_MODELS = ("first_order", "quadrotor")
 DYNAMICS = ("constant_velocity", "social_forces", "goal_walkers")
 OBSERVATION_MODELS = ("synthetic", "cnn")
+FUSIONS = ("conflation", "novel_view")  # jaxclass.sim.fusion
 NUM_DIGITS = 10  # classes the CNN observation model reads (jaxclass.perception)
 
 
@@ -89,7 +90,18 @@ class EnvParams:
     sensor_noise: float = 0.5  # std of the sensor noise per image pixel (ink contrast = 1)
     cnn_weights: str = ""  # path of the CNN's weights (.npz); "" = the shipped ones
     cnn_max_reads: int = 8  # targets read per step, the nearest detectable ones (a cap on the CNN's work)
-    cnn_temperature: float = 1.0  # softmax temperature of the CNN's logits (1: its raw scores, the paper's rule)
+    # the CNN's softmax temperature: its weights' fitted calibration (CNNConfig.temperature, fitted on
+    # a validation split; docs/perception.md) unless cnn_calibrated=False (the raw scores, as the
+    # paper reads its detector), times cnn_temperature (an extra hand-set factor, 1 = none)
+    cnn_calibrated: bool = True
+    cnn_temperature: float = 1.0
+
+    # --- belief fusion (jaxclass.sim.fusion) ---------------------------------------------------
+    # "conflation": every reading counts fully (paper eq. 2); "novel_view": a reading counts by how
+    # far the view of its target moved since that target's last fused reading (weighted conflation)
+    fusion: str = "conflation"
+    fusion_angle: float = math.radians(30.0)  # rad of bearing around a target that make one new view
+    fusion_log_distance: float = math.log(2.0)  # change of log distance that makes one new view
 
     # --- domain randomisation on reset (paper §V-C) -------------------------------------------
     randomize_beliefs: bool = False  # random initial beliefs below b_max (for training)
@@ -152,6 +164,9 @@ class EnvParams:
         if not isinstance(self.pose_library, str):
             raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
                              f"got {self.pose_library!r}")
+        check_choice(self, "fusion", FUSIONS)
+        check_float(self, "fusion_angle", 0.0, 2 * math.pi, open_lo=True)
+        check_float(self, "fusion_log_distance", 0.0, 100.0, open_lo=True)
         check_choice(self, "dynamics", DYNAMICS)
         if not isinstance(self.social, SocialForceParams):
             raise ValueError("EnvParams.social must be a SocialForceParams")
@@ -163,6 +178,8 @@ class EnvParams:
         ratio = self.dt / self.quad.tau_l
         if self.drone_model == "quadrotor" and abs(ratio - round(ratio)) > 1e-6:
             raise ValueError(f"EnvParams.dt ({self.dt} s) must be a whole multiple of quad.tau_l ({self.quad.tau_l} s)")
+        if not isinstance(self.cnn_calibrated, bool):
+            raise ValueError(f"EnvParams.cnn_calibrated must be a bool, got {self.cnn_calibrated!r}")
         if not isinstance(self.randomize_beliefs, bool):
             raise ValueError(f"EnvParams.randomize_beliefs must be a bool, got {self.randomize_beliefs!r}")
         cells = self.placement_cells_per_side**2

@@ -148,6 +148,8 @@ def reset_state(key: jax.Array, params: EnvParams) -> EnvState:
         measurement=jnp.full((m, c), 1.0 / c, dtype=jnp.float32),
         quad_state=jnp.concatenate([drone_pos, jnp.array([params.drone_altitude]), jnp.zeros(5),
                                     drone_yaw[None]]).astype(jnp.float32),
+        last_view=jnp.zeros((m, 2), jnp.float32),
+        view_seen=jnp.zeros(m, dtype=bool),
         mpc_z=jnp.zeros((params.mpc_horizon, 4), jnp.float32),
         time_step=jnp.zeros((), jnp.int32),
         episode_return=jnp.zeros((), jnp.float32),

@@ -27,6 +27,8 @@ class EnvState:
     belief: chex.Array  # (M, C) class beliefs, rows sum to 1
     classified: chex.Array  # (M,) bool, sticky: max(belief) > b_max was reached
     measurement: chex.Array  # (M, C) classifier output of the last step (uniform if unseen)
+    last_view: chex.Array  # (M, 2) view (bearing rad, log distance) at each target's last fused reading (jaxclass.sim.fusion)
+    view_seen: chex.Array  # (M,) bool, the target has had a reading fused (its last_view is set)
     quad_state: chex.Array  # (9,) quadrotor state (jaxclass.mpc.dynamics); unused by the first-order drone
     mpc_z: chex.Array  # (mpc_horizon, 4) MPC warm start; (0, 4) with the first-order drone
     time_step: chex.Array  # () int32 steps since reset
