@@ -28,7 +28,8 @@ def _reader(params: EnvParams):
                                    params)
         trap = project_trapezoids(s.drone_pos, s.drone_yaw, s.target_pos, s.target_heading, params)
         detected = s.active & trap.in_view & (trap.area >= params.min_area_px) & (info["plate_visible"] > 0)
-        reading, detected = reading_from_probs(cnn_probs(crops, params), detected, params.num_classes)
+        reading, detected = reading_from_probs(cnn_probs(crops, params), detected, params.num_classes,
+                                                params.cnn_reading)
         return crops, reading, detected
 
     return jax.jit(read)

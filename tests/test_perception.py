@@ -162,6 +162,13 @@ def test_reading_rule():
     np.testing.assert_allclose(np.asarray(reading[1]), [1 / 3] * 3, atol=1e-6)  # "no digit" wins: nothing
     np.testing.assert_allclose(np.asarray(reading[2]), [1 / 3] * 3, atol=1e-6)  # p = 0.3 < 1/3: nothing
     assert np.asarray(detected).tolist() == [True, False, False]
+    # the softmax rule: the digits' scores renormalised (0.7, 0.1, 0.1 of 0.9), the same tests for nothing
+    soft, detected_soft = reading_from_probs(probs, jnp.ones(3, bool), 3, rule="softmax")
+    np.testing.assert_allclose(np.asarray(soft[0]), [7 / 9, 1 / 9, 1 / 9], atol=1e-6)
+    np.testing.assert_allclose(np.asarray(soft[1:]), np.full((2, 3), 1 / 3), atol=1e-6)
+    assert np.asarray(detected_soft).tolist() == [True, False, False]
+    with pytest.raises(ValueError, match=r"EnvParams.cnn_reading must be one of \('top', 'softmax'\)"):
+        EnvParams(cnn_reading="mean")
 
 
 def test_cnn_observation_model_in_the_jitted_step():

@@ -50,13 +50,23 @@ def with_observation_model(env: EnvParams, model: str, num_classes: int | None =
     return env.replace(observation_model="synthetic", num_classes=num_classes or env.num_classes)
 
 
-def reading_from_probs(probs: jnp.ndarray, detected: jnp.ndarray, num_classes: int) -> tuple[jnp.ndarray, jnp.ndarray]:
-    """The paper's rule on softmax outputs (M, C + 1), the last "no digit": (readings (M, C), detected (M,))."""
+def reading_from_probs(probs: jnp.ndarray, detected: jnp.ndarray, num_classes: int,
+                       rule: str = "top") -> tuple[jnp.ndarray, jnp.ndarray]:
+    """The reading of softmax outputs (M, C + 1), the last "no digit": (readings (M, C), detected (M,)).
+
+    rule "top" (the paper's, §VII-A): the top digit's score p on it, (1 - p) spread evenly over the
+    others; "softmax": the CNN's scores over the C digits, renormalised, so a reading split
+    between two digits (a 3 that may be an 8) says so instead of weighing the confuser like every
+    other digit. Either is uniform where nothing is detected, where "no digit" scores higher than
+    the top digit, or where p is below 1/C."""
     c = num_classes
     digits, none = probs[:, :c], probs[:, c]
     p_top = jnp.max(digits, axis=-1)
-    onehot = jax.nn.one_hot(jnp.argmax(digits, axis=-1), c)
-    reading = onehot * p_top[:, None] + (1.0 - onehot) * ((1.0 - p_top) / (c - 1))[:, None]
+    if rule == "softmax":
+        reading = digits / jnp.maximum(jnp.sum(digits, axis=-1, keepdims=True), 1e-30)
+    else:
+        onehot = jax.nn.one_hot(jnp.argmax(digits, axis=-1), c)
+        reading = onehot * p_top[:, None] + (1.0 - onehot) * ((1.0 - p_top) / (c - 1))[:, None]
     detected = detected & (p_top > none) & (p_top > 1.0 / c)
     return jnp.where(detected[:, None], reading, 1.0 / c), detected
 
@@ -88,5 +98,5 @@ def classify_cnn(drone_pos, drone_yaw, target_pos, target_heading, target_class,
     crops, info = render_crops(drone_pos, drone_yaw, target_pos, target_heading, images, active, pixel_noise, params,
                                subjects)
     detected = candidate[subjects] & (info["plate_visible"] > 0)
-    reading, detected = reading_from_probs(cnn_probs(crops, params), detected, c)
+    reading, detected = reading_from_probs(cnn_probs(crops, params), detected, c, params.cnn_reading)
     return (jnp.full((m, c), 1.0 / c).at[subjects].set(reading), jnp.zeros(m, bool).at[subjects].set(detected))

@@ -94,6 +94,9 @@ class EnvParams:
     # a validation split; docs/perception.md) unless cnn_calibrated=False (the raw scores, as the
     # paper reads its detector), times cnn_temperature (an extra hand-set factor, 1 = none)
     cnn_calibrated: bool = True
+    # what a CNN reading puts on each digit: "top" (the paper's rule: the top score on its digit, the
+    # rest spread evenly) or "softmax" (the CNN's own scores over the digits; jaxclass.perception.reading)
+    cnn_reading: str = "top"
     cnn_temperature: float = 1.0
 
     # --- belief fusion (jaxclass.sim.fusion) ---------------------------------------------------
@@ -165,6 +168,7 @@ class EnvParams:
             raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
                              f"got {self.pose_library!r}")
         check_choice(self, "fusion", FUSIONS)
+        check_choice(self, "cnn_reading", ("top", "softmax"))
         check_float(self, "fusion_angle", 0.0, 2 * math.pi, open_lo=True)
         check_float(self, "fusion_log_distance", 0.0, 100.0, open_lo=True)
         check_choice(self, "dynamics", DYNAMICS)
