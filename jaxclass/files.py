@@ -12,6 +12,7 @@ rename helper: a crash or Ctrl-C mid-write leaves the previous file intact.
 from __future__ import annotations
 
 import json
+import re
 import os
 import zipfile
 from pathlib import Path
@@ -76,18 +77,45 @@ def read_meta(path: str | os.PathLike) -> dict:
     return _open(Path(path))[0]["meta"]
 
 
-def load_tree(path: str | os.PathLike, template, leading_axis: bool = False):
+def _without_fields(structure: str, node: str, fields: tuple[str, ...]) -> str:
+    """`structure` (a treedef's text) as it was before `fields` were added to the dataclass named
+    `node`, whose children are all leaves."""
+    def drop(m):
+        names = [n.strip() for n in m.group(1).split(",") if n.strip()]
+        keep = [n for n in names if n.strip("'") not in fields]
+        return f"{node}[({', '.join(keep)}{',' if len(keep) == 1 else ''})], [{', '.join(['*'] * len(keep))}])"
+    return re.sub(re.escape(node) + r"\[\(([^()]*)\)\], \[(?:\*, )*\*\]\)", drop, structure)
+
+
+def load_tree(path: str | os.PathLike, template, leading_axis: bool = False, added: dict | None = None):
     """(tree, meta) of a `save_tree` file with `template`'s structure and leaf shapes (with
-    `leading_axis`, every leaf has one more leading axis, e.g. training seeds, of any length)."""
+    `leading_axis`, every leaf has one more leading axis, e.g. training seeds, of any length).
+
+    `added` {dataclass name: field names}: fields added to a dataclass of all-leaf children since
+    older files were written; a file without them loads, and those leaves keep the template's
+    values (`jaxclass.sim.state.ADDED_FIELDS`: old training checkpoints still resume)."""
     path = Path(path)
     header, arrays = _open(path)
-    leaves_t, treedef = jax.tree_util.tree_flatten(template)
-    if header["structure"] != str(treedef) or len(arrays) != len(leaves_t):
+    flat, treedef = jax.tree_util.tree_flatten_with_path(template)
+    leaves_t = [leaf for _, leaf in flat]
+    old = str(treedef)
+    fresh = [False] * len(flat)
+    if header["structure"] != old and added:
+        for node, fields in added.items():
+            old = _without_fields(old, node, tuple(fields))
+        if header["structure"] == old:
+            names = {f".{f}" for fields in added.values() for f in fields}
+            fresh = [jax.tree_util.keystr(p)[jax.tree_util.keystr(p).rfind("."):] in names for p, _ in flat]
+    if header["structure"] != old or len(arrays) != len(leaves_t) - sum(fresh):
         raise ArtifactError(f"{path}: does not match this configuration (different parameter tree: "
                             f"{len(arrays)} arrays for {len(leaves_t)} leaves)")
-    leaves = []
+    leaves, j = [], 0
     for i, t in enumerate(leaves_t):
-        a = arrays[f"{i:04d}"]
+        if fresh[i]:
+            leaves.append(np.asarray(t))
+            continue
+        a = arrays[f"{j:04d}"]
+        j += 1
         want = np.shape(t)
         got = a.shape[1:] if leading_axis else a.shape
         if got != want or (leading_axis and a.ndim == 0):

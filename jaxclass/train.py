@@ -35,6 +35,7 @@ from jaxclass.policies import as_stateful, save_policy, teacher_policy
 from jax.sharding import PartitionSpec as P
 
 from jaxclass.ppo import PRESETS, Phase, PPOConfig, checkpoint, make_trainer
+from jaxclass.sim.state import ADDED_FIELDS
 from jaxclass.ppo.distill import DistillState, make_distiller
 from jaxclass.ppo.sharding import DATA, data_mesh, place, shard_stage, state_specs, to_host
 from jaxclass.ppo.trainer import TrainState, check_shards
@@ -303,7 +304,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
         phase_i = checkpoint.read_meta(out / CHECKPOINT)["phase"]
         _, fresh, _, _ = _stage(config, phase_i)
         template = jax.eval_shape(fresh, seed_keys(config, phase_i))
-        ts, meta = checkpoint.load(out / CHECKPOINT, template)
+        ts, meta = checkpoint.load(out / CHECKPOINT, template, added=ADDED_FIELDS)
         if mesh is not None:
             ts = place(ts, mesh, state_specs(type(template)))
         update_in_phase, total_updates, total_steps = meta["update_in_phase"], meta["total_updates"], meta["total_steps"]

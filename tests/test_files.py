@@ -96,3 +96,43 @@ def test_truncated_policy_and_checkpoint_exit_2(tmp_path):
     p = subprocess.run([sys.executable, "-m", "jaxclass.train", "--resume", str(run)], capture_output=True, text=True,
                        timeout=120)
     assert p.returncode == 2 and "truncated or corrupted" in p.stderr and "Traceback" not in p.stderr
+
+
+def _old_env_state_class():
+    """EnvState as it was before the novel-view fusion fields (the same name, as in an old file)."""
+    import chex
+
+    from jaxclass.sim.state import ADDED_FIELDS, EnvState
+
+    new = set(ADDED_FIELDS["EnvState"])
+    fields = [f for f in EnvState.__dataclass_fields__ if f not in new]
+    return chex.dataclass(type("EnvState", (), {"__annotations__": {f: chex.Array for f in fields}})), fields
+
+
+def test_a_checkpoint_from_before_added_state_fields_still_loads(tmp_path):
+    """A train-state-like tree whose EnvState lacks `last_view`/`view_seen` (today's files before
+    issue 24) loads into today's template: every old array in place, the new fields at the
+    template's (reset) values; without `added` it is refused with one line."""
+    from jaxclass.ppo import checkpoint
+    from jaxclass.sim import EnvParams, reset
+    from jaxclass.sim.state import ADDED_FIELDS
+
+    _, state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(3), 4), EnvParams(max_targets=3))
+    state = state.replace(belief=state.belief + 0.25, time_step=state.time_step + 7)  # not the template's values
+    old_cls, fields = _old_env_state_class()
+    old = {"env_state": old_cls(**{f: getattr(state, f) for f in fields}), "step": jnp.int32(5)}
+    assert "last_view" not in str(jax.tree_util.tree_structure(old))
+    checkpoint.save(tmp_path / "ckpt.npz", old, {"update": 5})
+    template = {"env_state": state.replace(belief=state.belief * 0, time_step=state.time_step * 0,
+                                           last_view=state.last_view + 1.0), "step": jnp.int32(0)}
+    tree, meta = checkpoint.load(tmp_path / "ckpt.npz", template, added=ADDED_FIELDS)
+    assert meta == {"update": 5} and int(tree["step"]) == 5
+    for f in fields:
+        np.testing.assert_array_equal(np.asarray(getattr(tree["env_state"], f)), np.asarray(getattr(state, f)), err_msg=f)
+    np.testing.assert_array_equal(np.asarray(tree["env_state"].last_view), np.asarray(template["env_state"].last_view))
+    np.testing.assert_array_equal(np.asarray(tree["env_state"].view_seen), np.zeros((4, 3), bool))
+    with pytest.raises(files.ArtifactError, match="does not match this configuration"):
+        checkpoint.load(tmp_path / "ckpt.npz", template)
+    checkpoint.save(tmp_path / "new.npz", template, {})  # today's files load as before
+    tree, _ = checkpoint.load(tmp_path / "new.npz", template, added=ADDED_FIELDS)
+    np.testing.assert_array_equal(np.asarray(tree["env_state"].last_view), np.asarray(template["env_state"].last_view))

@@ -21,8 +21,8 @@ def save(path: str | os.PathLike, tree, meta: dict) -> None:
     save_tree(path, tree, meta)
 
 
-def load(path: str | os.PathLike, template):
+def load(path: str | os.PathLike, template, added: dict | None = None):
     """(tree, meta) with `template`'s structure; raises ArtifactError (a ValueError) if the file
-    is unreadable or does not match."""
-    tree, meta = load_tree(path, template)
+    is unreadable or does not match. `added`: fields newer than the file (`jaxclass.files.load_tree`)."""
+    tree, meta = load_tree(path, template, added=added)
     return jax.tree_util.tree_map(jnp.asarray, tree), meta
