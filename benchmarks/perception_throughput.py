@@ -2,6 +2,7 @@
 pose library, side by side in one run (issue 15).
 
     python benchmarks/perception_throughput.py [--envs 64,1024] [--targets 1,12,40] [--library cnn_library.npz]
+        [--cnn-weights other.npz,...]
 
 `step_batch` random-action rollouts (`benchmarks/env_throughput.time_jax`, the same timing), with
 `EnvParams(num_classes=10)` and observation_model "synthetic", "cnn" (every target's crop rendered
@@ -26,6 +27,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--envs", type=_ints, default=[64, 1024])
     ap.add_argument("--targets", type=_ints, default=[1, 12, 40])
     ap.add_argument("--library", default="", help="a pose library .npz with 10 classes (scripts/build_pose_library.py)")
+    ap.add_argument("--cnn-weights", default="",
+                    help="comma-separated CNN weight files to time as more columns beside the shipped CNN's")
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
     args = ap.parse_args(argv)
@@ -33,6 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     models = {"synthetic": {}, "cnn": {"observation_model": "cnn"}}
     if args.library:
         models["pose_library"] = {"pose_library": args.library}
+    for w in [w for w in args.cnn_weights.split(",") if w]:
+        models[f"cnn:{Path(w).stem}"] = {"observation_model": "cnn", "cnn_weights": w}
     lines = [f"machine: {machine.headline(info)}",
              f"{'targets':>7} {'envs':>6} " + " ".join(f"{k + '/s':>16}" for k in models) + f" {'cnn/synthetic':>14}"]
     print("\n".join(lines))

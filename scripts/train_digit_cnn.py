@@ -1,7 +1,7 @@
 """Train the CNN of `EnvParams(observation_model="cnn")` on crops rendered from random viewpoints
 and write `jaxclass/perception/cnn_weights.npz` (+ `.json`: how, and its accuracy).
 
-    python scripts/train_digit_cnn.py [--steps 4000] [--out PATH]
+    python scripts/train_digit_cnn.py [--steps 8000] [--channels 32,64] [--hidden 128] [--out PATH]
 
 Each training crop is one target carrying a training-split digit (`jaxclass.perception.digits`)
 seen by the simulator's camera (`jaxclass.perception.crop`) from a random viewpoint: horizontal
@@ -119,13 +119,13 @@ def accuracy_table(params, distances, angles, key) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=4000)
+    ap.add_argument("--steps", type=int, default=8000)
     ap.add_argument("--batch", type=int, default=256)
     ap.add_argument("--lr", type=float, default=2e-3)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=WEIGHTS_FILE)
-    ap.add_argument("--channels", default="16,32", help="channels of the two conv layers")
-    ap.add_argument("--hidden", type=int, default=64)
+    ap.add_argument("--channels", default="32,64", help="channels of the two conv layers")
+    ap.add_argument("--hidden", type=int, default=128)
     ap.add_argument("--augment", action=argparse.BooleanOptionalAction, default=True,
                     help="jitter the digits and the sensor noise level (default on)")
     ap.add_argument("--val-per-class", type=int, default=20,

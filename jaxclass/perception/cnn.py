@@ -7,7 +7,8 @@ Outputs: the ten digits and a last "no digit" class (the back of a target, an oc
 unreadable plate): like a detector that reports no box, so that a view with nothing to read
 gives no reading rather than a weak random one (`jaxclass.perception.reading`).
 
-On a 16 x 16 crop: 16 and 32 channels, 64 hidden units, 0.37 M multiply-adds per crop. Trained
+On a 16 x 16 crop, `CNNConfig`'s defaults: 16 and 32 channels, 64 hidden units, 0.37 M multiply-adds per crop;
+the shipped weights are wider (32, 64, 128: 1.39 M; their config is stored with them). Trained
 by `scripts/train_digit_cnn.py` on crops rendered from random viewpoints (`jaxclass.perception.crop`);
 the shipped weights are `cnn_weights.npz` beside this file, their training record `cnn_weights.json`.
 """
