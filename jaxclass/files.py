@@ -104,8 +104,8 @@ def load_tree(path: str | os.PathLike, template, leading_axis: bool = False, add
         for node, fields in added.items():
             old = _without_fields(old, node, tuple(fields))
         if header["structure"] == old:
-            names = {f".{f}" for fields in added.values() for f in fields}
-            fresh = [jax.tree_util.keystr(p)[jax.tree_util.keystr(p).rfind("."):] in names for p, _ in flat]
+            names = {f for fields in added.values() for f in fields}
+            fresh = [getattr(p[-1], "name", None) in names for p, _ in flat]  # the leaf's own attribute name
     if header["structure"] != old or len(arrays) != len(leaves_t) - sum(fresh):
         raise ArtifactError(f"{path}: does not match this configuration (different parameter tree: "
                             f"{len(arrays)} arrays for {len(leaves_t)} leaves)")

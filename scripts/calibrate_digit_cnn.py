@@ -17,6 +17,7 @@ reliability diagram to docs/figures/cnn_reliability.png.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -32,6 +33,7 @@ sys.path.insert(0, str(ROOT / "scripts"))
 from jaxclass.perception.calibration import expected_calibration_error, fit_temperature, nll, reliability  # noqa: E402
 from jaxclass.perception.cnn import WEIGHTS_FILE, cnn_logits, load_cnn, save_cnn, training_record  # noqa: E402
 from jaxclass.perception.crop import render_crops  # noqa: E402
+from jaxclass.perception.reading import reading_from_probs  # noqa: E402
 from jaxclass.perception.digits import test_images, train_set  # noqa: E402
 from jaxclass.sim.classifier import project_trapezoids  # noqa: E402
 from train_digit_cnn import ENV, M, pose  # noqa: E402
@@ -60,13 +62,11 @@ def read_crops(key, images, labels, n: int, params):
 
 
 def reading_confidence(logits, labels, t: float):
-    """(score of the top digit, right) for the crops where the reading rule reports a digit."""
-    z = logits / t
-    p = np.exp(z - z.max(-1, keepdims=True))
-    p /= p.sum(-1, keepdims=True)
-    top, p_top = p[:, :10].argmax(-1), p[:, :10].max(-1)
-    reported = (p_top > p[:, 10]) & (p_top > 0.1)
-    return p_top[reported], (top == labels)[reported]
+    """(score of the top digit, right) for the crops where the reading rule
+    (`jaxclass.perception.reading.reading_from_probs`, ten digits) reports a digit."""
+    probs = jax.nn.softmax(jnp.asarray(logits) / t, axis=-1)
+    reading, reported = (np.asarray(a) for a in reading_from_probs(probs, jnp.ones(len(labels), bool), 10))
+    return reading.max(-1)[reported], (reading.argmax(-1) == labels)[reported]
 
 
 def main(argv=None) -> int:
@@ -103,7 +103,7 @@ def main(argv=None) -> int:
                                                   if np.any(conf > ENV.b_max) else None}
         fig_data[name] = reliability(conf, right, BINS)
     print(json.dumps(result, indent=1))
-    save_cnn(args.weights, params, config.__class__(**{**config.__dict__, "temperature": t}),
+    save_cnn(args.weights, params, dataclasses.replace(config, temperature=t),
              dict(record, calibration=result))
     args.weights.with_suffix(".json").write_text(json.dumps(dict(record, calibration=result), indent=1))
     import matplotlib
