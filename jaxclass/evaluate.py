@@ -37,7 +37,8 @@ import numpy as np
 from jaxclass import settings
 from jaxclass.files import ArtifactError
 from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
-from jaxclass.rollout import run_episodes
+from jaxclass.policies.sequential import Sequential
+from jaxclass.rollout import run_episodes, run_team_episodes
 from jaxclass.sim import EnvParams
 
 PAPER_DYNAMICS = "constant_velocity,social_forces"  # paper §VI-C/D: the training dynamics and an unseen one
@@ -84,10 +85,20 @@ def _ints(text: str) -> list[int]:
     return vals
 
 
+def team_assignment(policy, assign: str = "auto") -> str:
+    """How a team's copies of a one-drone policy share the targets (`jaxclass.rollout.assigned_views`):
+    "auto" gives sequential methods (handcrafted, single-target networks: one target at a time)
+    the nearest-drone split, and set policies (attention, ...) every target."""
+    if assign != "auto":
+        return assign
+    return "nearest" if isinstance(policy, Sequential) else "none"
+
+
 def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str, episodes: int, seed: int,
-             time_s: float, log=print, env: EnvParams | None = None) -> dict:
+             time_s: float, log=print, env: EnvParams | None = None, assign: str = "auto") -> dict:
     """Every policy on the same episodes of every (dynamics, target count) cell of `env` (default
-    EnvParams()), with `drone`'s model."""
+    EnvParams()), with `drone`'s model. With `env.num_drones` K > 1 each method flies K drones, one
+    copy of its policy per drone on the shared team belief (`team_assignment`)."""
     env = EnvParams() if env is None else env
     results = {"targets": targets, "dynamics": dynamics, "drone": drone, "episodes": episodes, "seed": seed,
                "time_s": time_s, "methods": {}}
@@ -107,7 +118,11 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
         for name, seeds in policies.items():
             per_seed = []
             for pol in seeds:
-                s = {k: np.asarray(v) for k, v in run_episodes(key, pol, params, episodes, True).items()}
+                if params.num_drones > 1:
+                    out = run_team_episodes(key, pol, params, episodes, True, team_assignment(pol, assign))
+                else:
+                    out = run_episodes(key, pol, params, episodes, True)
+                s = {k: np.asarray(v) for k, v in out.items()}
                 per_seed.append(cell_metrics(s["classified_series"], s["num_targets"], s["num_misclassified"],
                                              s["observed_series"], t_index, s["misclassified_series"]))
             pct = [m["pct_classified_at_t"] for m in per_seed]
@@ -118,6 +133,8 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
                        pct_correct_at_t=float(np.mean(right)), pct_correct_at_t_seed_std=float(np.std(right)),
                        pct_misclassified_at_t=mean_of("pct_misclassified_at_t"),
                        pct_misclassified=mean_of("pct_misclassified"))
+            if params.num_drones > 1:
+                agg["drones"], agg["assign"] = params.num_drones, team_assignment(seeds[0], assign)
             results["methods"].setdefault(name, {}).setdefault(dyn, {})[str(n)] = agg
         done = ci + 1
         eta = (time.perf_counter() - t0) / done * (len(cells) - done)
@@ -235,6 +252,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--observation-model", choices=("synthetic", "cnn"),
                     help="cnn: the CNN reads the camera's crops (paper §VII; ten digit classes unless --env "
                          "num_classes=...; docs/perception.md); default: the trained policy's")
+    ap.add_argument("--drones", type=int, help="a team of K drones on one team belief, each flown by its own copy of "
+                                               "the policy (default 1; jaxclass.sim.team, docs/team.md)")
+    ap.add_argument("--assign", choices=("auto", "none", "nearest"), default="auto",
+                    help="with --drones: how the copies share targets (auto: nearest-drone split for sequential "
+                         "methods, every target for set policies)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--time-s", type=float, default=75.0, help="time at which the classified share is read (s)")
     ap.add_argument("--out", type=Path, default=Path("eval"))
@@ -267,6 +289,10 @@ def main(argv: list[str] | None = None) -> int:
             env, trained_env = command_line_env(named, args.env, args.observation_model, log=print)
         except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
             raise UsageError(str(err))
+        if args.drones is not None:
+            if args.drones < 1:
+                raise UsageError(f"--drones must be >= 1, got {args.drones}")
+            env = env.replace(num_drones=args.drones)
         dynamics = [d for d in (args.dynamics or (env.dynamics if trained_env else PAPER_DYNAMICS)).split(",") if d]
         drone = env.drone_model if args.drone is None else ("quadrotor" if args.drone == "mpc" else "first_order")
         for p in named:
@@ -277,7 +303,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"environment: {'defaults' if not changed else ', '.join(f'{k}={v!r}' for k, v in changed.items())}"
               f"{' (recorded by the trained policy)' if trained_env else ''}; dynamics {','.join(dynamics)}; {drone} drone")
         results = evaluate({p.name: p.policies for p in named}, targets, dynamics, drone, args.episodes, args.seed,
-                           args.time_s, env=env)
+                           args.time_s, env=env, assign=args.assign)
     except (UsageError, PolicySpecError, ArtifactError) as err:  # ArtifactError: a pose library or CNN weights file
         ap.error(str(err))
     write_outputs(results, args.out)

@@ -14,7 +14,9 @@ import jax.numpy as jnp
 
 from jaxclass import nets
 from jaxclass.policies.sequential import Sequential, as_stateful, network_on_target
-from jaxclass.sim import EnvParams, reset, step_no_reset
+from jaxclass.sim import EnvParams, observe, reset, step_no_reset
+from jaxclass.sim.state import EnvState
+from jaxclass.sim.team import TeamState, drone_views, team_reset, team_step_no_reset
 
 Policy = Callable  # (key, obs, state, params) -> action (3,), or a stateful one (jaxclass.policies.sequential)
 
@@ -99,6 +101,84 @@ def _episodes(key, init, act, params: EnvParams, num_episodes: int, series: bool
         }
         carry = (state, obs, jnp.bool_(False), stats0, init(obs, state, params))
         (_, _, _, stats, _), per_step = jax.lax.scan(body, carry, jax.random.split(k_run, params.max_steps))
+        if series:
+            stats = dict(stats, classified_series=per_step[0], observed_series=per_step[1],
+                         misclassified_series=per_step[2], initial_target_pos=state.target_pos)
+        return stats
+
+    return jax.vmap(one)(jax.random.split(key, num_episodes))
+
+
+ASSIGNMENTS = ("none", "nearest")
+
+
+def assigned_views(state: TeamState, assign: str) -> EnvState:
+    """Every drone's single-drone view (`jaxclass.sim.team.drone_views`, K first). With "nearest",
+    drone k sees only the targets nearer to it than to any other drone (ties to the lower index),
+    so K copies of a one-drone method split the targets; with "none", every target."""
+    views = drone_views(state)
+    if assign == "nearest":
+        d = jnp.sum(jnp.square(state.target_pos[None] - state.drone_pos[:, None]), -1)  # (K, M)
+        mine = jnp.argmin(d, axis=0)[None] == jnp.arange(d.shape[0])[:, None]
+        views = views.replace(active=views.active & mine)
+    return views
+
+
+@functools.partial(jax.jit, static_argnums=(1, 2, 3, 4, 5))
+def run_team_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes: int, series: bool = False,
+                      assign: str = "none") -> dict:
+    """`run_episodes` for a team of `params.num_drones` drones, each flown by its own copy of the
+    single-drone `policy` on its `assigned_views` (its own pose, the shared team belief; `assign`
+    in ASSIGNMENTS). The statistics are the team's, with the same keys as `run_episodes`."""
+    if assign not in ASSIGNMENTS:
+        raise ValueError(f"run_team_episodes: assign must be one of {ASSIGNMENTS}, got {assign!r}")
+    init, act = as_stateful(policy)
+    k_drones = params.num_drones
+
+    def one(k):
+        k_reset, k_run = jax.random.split(k)
+        _, state = team_reset(k_reset, params)
+        views = assigned_views(state, assign)
+        obs = jax.vmap(observe, in_axes=(0, None))(views, params)
+        memory = jax.vmap(init, in_axes=(0, 0, None))(obs, views, params)
+
+        def body(carry, k_step):
+            state, done, stats, memory = carry
+            k_act, k_noise = jax.random.split(k_step)
+            views = assigned_views(state, assign)
+            obs = jax.vmap(observe, in_axes=(0, None))(views, params)
+            actions, memory = jax.vmap(act, in_axes=(0, 0, 0, None, 0))(
+                jax.random.split(k_act, k_drones), obs, views, params, memory)
+            _, nxt, r, term, trunc, info = team_step_no_reset(k_noise, state, actions, params)
+            keep = lambda old, new: jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), old, new)
+            new_stats = {
+                "num_targets": info["num_targets"],
+                "num_classified": info["num_classified"],
+                "num_misclassified": info["num_misclassified"],
+                "episode_length": info["episode_length"],
+                "episode_return": info["episode_return"],
+                "terminated": term,
+                "max_simultaneous": jnp.maximum(stats["max_simultaneous"], info["num_observed_unclassified"]),
+            }
+            state = keep(state, nxt)
+            stats = keep(stats, new_stats)
+            step_out = None
+            if series:
+                step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]),
+                            stats["num_misclassified"])
+            return (state, done | term | trunc, stats, memory), step_out
+
+        stats0 = {
+            "num_targets": jnp.sum(state.active).astype(jnp.int32),
+            "num_classified": jnp.int32(0),
+            "num_misclassified": jnp.int32(0),
+            "episode_length": jnp.int32(0),
+            "episode_return": jnp.float32(0.0),
+            "terminated": jnp.bool_(False),
+            "max_simultaneous": jnp.int32(0),
+        }
+        (_, _, stats, _), per_step = jax.lax.scan(body, (state, jnp.bool_(False), stats0, memory),
+                                                  jax.random.split(k_run, params.max_steps))
         if series:
             stats = dict(stats, classified_series=per_step[0], observed_series=per_step[1],
                          misclassified_series=per_step[2], initial_target_pos=state.target_pos)

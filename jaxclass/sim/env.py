@@ -13,8 +13,7 @@ import jax
 import jax.numpy as jnp
 
 from jaxclass.sim.classifier import classify
-from jaxclass.sim.conflation import conflate
-from jaxclass.sim.fusion import fusion_weight, view_of
+from jaxclass.sim.fusion import fusion_weight, pool, view_novelty, view_of
 from jaxclass.sim.drone import (
     fly_quadrotor,
     move_drone,
@@ -89,11 +88,16 @@ def transition(
     fuse = state.active & ~state.classified
     view = view_of(drone_pos, pos, heading)
     weight = fusion_weight(view, state.last_view, state.view_seen, params)
-    belief = jnp.where(fuse[:, None], conflate(state.belief, probs, weight), state.belief)
+    pooled, pooled_ev, pooled_w = pool(state.belief, state.evidence, state.evidence_weight, probs, weight, params)
+    belief = jnp.where(fuse[:, None], pooled, state.belief)
+    evidence = jnp.where(fuse[:, None], pooled_ev, state.evidence)
+    evidence_weight = jnp.where(fuse, pooled_w, state.evidence_weight)
     fused = fuse & detected
     last_view = jnp.where(fused[:, None], view, state.last_view)
+    views = state.views + jnp.where(fused, view_novelty(view, state.last_view, state.view_seen, params), 0.0)
     view_seen = state.view_seen | fused
-    classified = state.classified | (state.active & (jnp.max(belief, axis=-1) > params.b_max))
+    confirmed = views >= params.min_views - 1e-6
+    classified = state.classified | (state.active & confirmed & (jnp.max(belief, axis=-1) > params.b_max))
     r = reward_fn(state.belief, belief, state.classified, classified, state.active, d_body, dyaw, params)
     t = state.time_step + 1
     terminated = jnp.all(classified | ~state.active)
@@ -113,6 +117,9 @@ def transition(
         measurement=probs,
         last_view=last_view,
         view_seen=view_seen,
+        evidence=evidence,
+        evidence_weight=evidence_weight,
+        views=views,
         time_step=t,
         episode_return=state.episode_return + r,
     )

@@ -23,6 +23,7 @@ DRONE_MODELS = ("first_order", "quadrotor")
 DYNAMICS = ("constant_velocity", "social_forces", "goal_walkers")
 OBSERVATION_MODELS = ("synthetic", "cnn")
 FUSIONS = ("conflation", "novel_view")  # jaxclass.sim.fusion
+FUSION_POOLS = ("product", "mean", "best")  # jaxclass.sim.fusion.pool
 NUM_DIGITS = 10  # classes the CNN observation model reads (jaxclass.perception)
 
 
@@ -105,6 +106,18 @@ class EnvParams:
     fusion: str = "conflation"
     fusion_angle: float = math.radians(30.0)  # rad of bearing around a target that make one new view
     fusion_log_distance: float = math.log(2.0)  # change of log distance that makes one new view
+    # how the weighted readings of a target combine: "product" (conflation, paper eq. 2: evidence adds
+    # up), "mean" (information-weighted geometric mean: never more certain than the readings on
+    # average) or "best" (the most informative reading); the two last for detectors whose errors repeat
+    fusion_pool: str = "product"
+    fusion_info_power: float = 1.0  # "mean" / "best": a reading weighs w * I ** power, I its information
+    # distinct views (summed novelty, jaxclass.sim.fusion.view_novelty) a target needs before its
+    # belief may classify it; 1 = the paper's rule (its first reading may)
+    min_views: float = 1.0
+
+    # --- a team of drones (jaxclass.sim.team; issue 25) -----------------------------------------
+    num_drones: int = 1  # drones sharing one team belief per target; 1 = the paper's single drone
+    drone_separation: float = 2.0  # m, least horizontal distance kept between two drones
 
     # --- domain randomisation on reset (paper §V-C) -------------------------------------------
     randomize_beliefs: bool = False  # random initial beliefs below b_max (for training)
@@ -120,6 +133,7 @@ class EnvParams:
         check_int(self, "max_steps", 1, 10**9)
         check_int(self, "physics_substeps", 1, 64)
         check_int(self, "separation_iters", 0, 64)
+        check_int(self, "num_drones", 1, 64)
         check_int(self, "image_width", 1, 100_000)
         check_int(self, "image_height", 1, 100_000)
         for name in (
@@ -168,6 +182,10 @@ class EnvParams:
             raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
                              f"got {self.pose_library!r}")
         check_choice(self, "fusion", FUSIONS)
+        check_choice(self, "fusion_pool", FUSION_POOLS)
+        check_float(self, "min_views", 0.0, 100.0)
+        check_float(self, "fusion_info_power", 0.0, 100.0)
+        check_float(self, "drone_separation", 0.0, 100.0)
         check_choice(self, "cnn_reading", ("top", "softmax"))
         check_float(self, "fusion_angle", 0.0, 2 * math.pi, open_lo=True)
         check_float(self, "fusion_log_distance", 0.0, 100.0, open_lo=True)

@@ -12,7 +12,7 @@ import chex
 
 # fields added to EnvState since older training checkpoints were written (`jaxclass.files.load_tree`'s
 # `added`): such a checkpoint still resumes, with these at their reset values
-ADDED_FIELDS = {"EnvState": ("last_view", "view_seen")}
+ADDED_FIELDS = {"EnvState": ("last_view", "view_seen", "evidence", "evidence_weight", "views")}
 
 
 @chex.dataclass
@@ -34,6 +34,9 @@ class EnvState:
     measurement: chex.Array  # (M, C) classifier output of the last step (uniform if unseen)
     last_view: chex.Array  # (M, 2) view (bearing rad, log distance) at each target's last fused reading (jaxclass.sim.fusion)
     view_seen: chex.Array  # (M,) bool, the target has had a reading fused (its last_view is set)
+    evidence: chex.Array  # (M, C) pooled log-reading of each target (fusion_pool "mean" / "best"; zeros with "product")
+    evidence_weight: chex.Array  # (M,) weight of the pooled reading (0 before any informative reading)
+    views: chex.Array  # (M,) distinct views fused so far (summed novelty; EnvParams.min_views)
     quad_state: chex.Array  # (9,) quadrotor state (jaxclass.mpc.dynamics); unused by the first-order drone
     mpc_z: chex.Array  # (mpc_horizon, 4) MPC warm start; (0, 4) with the first-order drone
     time_step: chex.Array  # () int32 steps since reset
