@@ -89,6 +89,8 @@ def team_assignment(policy, assign: str = "auto") -> str:
     """How a team's copies of a one-drone policy share the targets (`jaxclass.rollout.assigned_views`):
     "auto" gives sequential methods (handcrafted, single-target networks: one target at a time)
     the nearest-drone split, and set policies (attention, ...) every target."""
+    if getattr(policy, "team", False):
+        return "none"  # one team policy sees every target and its teammates
     if assign != "auto":
         return assign
     return "nearest" if isinstance(policy, Sequential) else "none"
@@ -118,7 +120,7 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
         for name, seeds in policies.items():
             per_seed = []
             for pol in seeds:
-                if params.num_drones > 1:
+                if params.num_drones > 1 or getattr(pol, "team", False):
                     out = run_team_episodes(key, pol, params, episodes, True, team_assignment(pol, assign))
                 else:
                     out = run_episodes(key, pol, params, episodes, True)

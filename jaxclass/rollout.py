@@ -16,7 +16,7 @@ from jaxclass import nets
 from jaxclass.policies.sequential import Sequential, as_stateful, network_on_target
 from jaxclass.sim import EnvParams, observe, reset, step_no_reset
 from jaxclass.sim.state import EnvState
-from jaxclass.sim.team import TeamState, drone_views, team_reset, team_step_no_reset
+from jaxclass.sim.team import TeamState, drone_views, learner_observation, team_reset, team_step_no_reset
 
 Policy = Callable  # (key, obs, state, params) -> action (3,), or a stateful one (jaxclass.policies.sequential)
 
@@ -132,8 +132,20 @@ def run_team_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_epi
     in ASSIGNMENTS). The statistics are the team's, with the same keys as `run_episodes`."""
     if assign not in ASSIGNMENTS:
         raise ValueError(f"run_team_episodes: assign must be one of {ASSIGNMENTS}, got {assign!r}")
-    init, act = as_stateful(policy)
     k_drones = params.num_drones
+    if getattr(policy, "team", False):  # one policy for the whole team, on the learner's observation
+        def init(obs, views, p):
+            return jnp.int32(0)
+
+        def team_act(k, state, memory):
+            return policy(k, learner_observation(state, params), state, params), memory
+    else:
+        init, act = as_stateful(policy)
+
+        def team_act(k, state, memory):
+            views = assigned_views(state, assign)
+            obs = jax.vmap(observe, in_axes=(0, None))(views, params)
+            return jax.vmap(act, in_axes=(0, 0, 0, None, 0))(jax.random.split(k, k_drones), obs, views, params, memory)
 
     def one(k):
         k_reset, k_run = jax.random.split(k)
@@ -145,10 +157,7 @@ def run_team_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_epi
         def body(carry, k_step):
             state, done, stats, memory = carry
             k_act, k_noise = jax.random.split(k_step)
-            views = assigned_views(state, assign)
-            obs = jax.vmap(observe, in_axes=(0, None))(views, params)
-            actions, memory = jax.vmap(act, in_axes=(0, 0, 0, None, 0))(
-                jax.random.split(k_act, k_drones), obs, views, params, memory)
+            actions, memory = team_act(k_act, state, memory)
             _, nxt, r, term, trunc, info = team_step_no_reset(k_noise, state, actions, params)
             keep = lambda old, new: jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), old, new)
             new_stats = {

@@ -40,6 +40,7 @@ from jaxclass.ppo.distill import DistillState, make_distiller
 from jaxclass.ppo.sharding import DATA, data_mesh, place, shard_stage, state_specs, to_host
 from jaxclass.ppo.trainer import TrainState, check_shards
 from jaxclass.sim import EnvParams, reset, step_batch
+from jaxclass.sim.team import learner_reset, learner_step
 from jaxclass.sim.classifier import check_observation_files
 from jaxclass.train_config import TrainConfig, as_train_config, assign_env, assign_net
 
@@ -100,11 +101,38 @@ def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
     return _host_args(f["fresh"]), f["chunk"]
 
 
+def warm_started(net_init, network_config):
+    """`net_init` with the target encoder, pooling and heads of the shipped policy
+    `network_config.init_from` (its seed `init_seed`) copied in: the team network then starts as
+    independent copies of that policy (`jaxclass.nets.attention_team_policy`)."""
+    name = getattr(network_config, "init_from", "")
+    if not name:
+        return net_init
+    from jaxclass.policies.networks import load_shipped
+
+    trained = load_shipped(name)
+    if trained.network != "attention":
+        raise ValueError(f"network_config.init_from must name a shipped attention policy, {name!r} is {trained.network!r}")
+    seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
+    if network_config.init_seed >= seeds:
+        raise ValueError(f"network_config.init_seed must be in [0, {seeds - 1}] for {name!r}, got {network_config.init_seed}")
+    base = jax.tree_util.tree_map(lambda x: jnp.asarray(x[network_config.init_seed]), trained.params)
+
+    def init(key, obs_dim):
+        return dict(net_init(key, obs_dim), sab=base["sab"], pma=base["pma"], heads=base["heads"])
+
+    return init
+
+
 @functools.lru_cache(maxsize=16)
 def _build(config: TrainConfig, phase: Phase, env_step_batch, num_devices: int):
     net_init, apply = nets.make(config.network, config.network_config)
     env_params = env_params_for(config, phase)
-    tr = make_trainer(config, env_params, reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch,
+    env_reset = reset
+    if config.network == "attention_team":  # a team of drones: the joint action, the team's observation
+        env_reset, env_step_batch = learner_reset, jax.vmap(learner_step, in_axes=(0, 0, 0, None))
+        net_init = warm_started(net_init, config.network_config)
+    tr = make_trainer(config, env_params, env_reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch,
                       axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
     s = config.num_seeds
     f = _over_devices(num_devices, TrainState, {

@@ -48,6 +48,14 @@ class TrainConfig(PPOConfig):
             if fixed is not None and phase.max_targets != fixed:
                 raise ValueError(f"network_config.max_targets ({fixed}) of the {self.network!r} network must equal "
                                  f"every phase's max_targets (phase {i + 1} has {phase.max_targets})")
+        team = self.network == "attention_team"
+        if (self.env.num_drones > 1) != team:
+            raise ValueError(f"TrainConfig: a team (env num_drones = {self.env.num_drones}) trains the 'attention_team' "
+                             f"network and that network trains a team (num_drones >= 2), got network "
+                             f"{self.network!r}; e.g. --network attention_team --env num_drones=2")
+        if team and self.distill_steps:
+            raise ValueError("TrainConfig: distillation is for one drone; start a team from the shipped attention "
+                             "policy with --net init_from=attention (and distill_steps 0)")
         # the saved environment is that of the first phase (target counts and belief randomisation)
         object.__setattr__(self, "env", self.env_for(self.phases[0]))
 

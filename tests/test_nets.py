@@ -11,7 +11,7 @@ from jaxclass.features import CLASSIFIED, NUM_FEATURES
 from jaxclass.nets.lstm_policy import LSTMConfig, read_sequence, reading_order
 
 D_IN = NUM_FEATURES
-NAMES = sorted(set(nets.NETWORKS) - {"mlp"})  # the set networks; mlp is tested on its own below
+NAMES = sorted(set(nets.NETWORKS) - {"mlp", "attention_team"})  # one-drone set networks; mlp and the team one on their own
 
 
 def _obs(seed, m=7, real=5, classified=(1,)):

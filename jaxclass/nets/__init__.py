@@ -4,11 +4,12 @@
 """
 
 from jaxclass.nets.attention_policy import AttentionConfig
+from jaxclass.nets.attention_team_policy import AttentionTeamConfig
 from jaxclass.nets.deepsets_policy import DeepSetsConfig
 from jaxclass.nets.lstm_policy import LSTMConfig
 from jaxclass.nets.mlp_policy import MLPConfig
 from jaxclass.nets.registry import NETWORKS, check_network, config_from_dict, default_config, make
 from jaxclass.nets.single_target_policy import SingleTargetConfig
 
-__all__ = ["AttentionConfig", "DeepSetsConfig", "LSTMConfig", "MLPConfig", "NETWORKS", "SingleTargetConfig", "check_network",
-           "config_from_dict", "default_config", "make"]
+__all__ = ["AttentionConfig", "AttentionTeamConfig", "DeepSetsConfig", "LSTMConfig", "MLPConfig", "NETWORKS",
+           "SingleTargetConfig", "check_network", "config_from_dict", "default_config", "make"]

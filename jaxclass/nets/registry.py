@@ -5,6 +5,7 @@ from __future__ import annotations
 from jaxclass import settings
 
 from jaxclass.nets.attention_policy import AttentionConfig, make_attention
+from jaxclass.nets.attention_team_policy import AttentionTeamConfig, make_attention_team
 from jaxclass.nets.deepsets_policy import DeepSetsConfig, make_deepsets
 from jaxclass.nets.lstm_policy import LSTMConfig, make_lstm
 from jaxclass.nets.mlp_policy import MLPConfig, make_mlp
@@ -12,6 +13,7 @@ from jaxclass.nets.single_target_policy import SingleTargetConfig, make_single_t
 
 NETWORKS = {
     "attention": (AttentionConfig, make_attention),
+    "attention_team": (AttentionTeamConfig, make_attention_team),  # a team of drones (jaxclass.sim.team)
     "deepsets": (DeepSetsConfig, make_deepsets),
     "lstm": (LSTMConfig, make_lstm),
     "mlp": (MLPConfig, make_mlp),  # flat observation, for comparisons with flat-observation learners

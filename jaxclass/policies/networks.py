@@ -40,7 +40,25 @@ def network_policies(network: str, stacked_params, network_config=None) -> list:
     per_seed = [jax.tree_util.tree_map(lambda x, i=i: jnp.asarray(x[i]), stacked_params) for i in range(seeds)]
     if network == "single_target":
         return [Sequential(network_on_target(apply, p), "single_target") for p in per_seed]
+    if network == "attention_team":
+        return [TeamNetworkPolicy(apply, p) for p in per_seed]
     return [_network_policy(apply, p) for p in per_seed]
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class TeamNetworkPolicy:
+    """A team network as a team policy (`team = True`): `(key, obs, state, params) -> actions (K, 3)`
+    from the mean of its Gaussian, with the learner's observation of the whole team
+    (`jaxclass.sim.team.learner_observation`); `jaxclass.rollout.run_team_episodes` flies it.
+    Hashed by identity (a static jit argument)."""
+
+    apply: object
+    params: dict
+    team = True
+
+    def __call__(self, key, obs, state, env_params):
+        mean, _, _ = self.apply(self.params, obs.features, obs.mask)
+        return jnp.clip(mean, -1.0, 1.0).reshape(-1, 3)
 
 
 def _network_policy(apply, params):

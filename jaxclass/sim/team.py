@@ -277,3 +277,38 @@ def team_step(key: jax.Array, state: TeamState, actions: jax.Array, params: EnvP
 def as_single(obs: TeamObservation, k: int) -> Observation:
     """Drone k's target-set observation as a single-drone `Observation`."""
     return Observation(features=obs.features[k], mask=obs.mask[k])
+
+
+# --- the learner's view of a team (jaxclass.ppo.trainer, network "attention_team") -------------
+
+def learner_observation(state: TeamState, params: EnvParams) -> Observation:
+    """The team's observation as one learner input: features (K, M + K - 1, obs_dim + 1) and mask
+    (K, M + K - 1). Per drone, its M target rows (`observe`, then a 0 flag column) followed by its
+    K - 1 teammate rows (`mate_features` zero-padded to obs_dim, then a 1 flag)."""
+    obs = team_observe(state, params)
+    k, m = obs.mask.shape
+    f = params.obs_dim
+    targets = jnp.concatenate([obs.features, jnp.zeros((k, m, 1), jnp.float32)], -1)
+    mates = jnp.concatenate([obs.mates, jnp.zeros((k, k - 1, f - MATE_DIM), jnp.float32),
+                             jnp.ones((k, k - 1, 1), jnp.float32)], -1)
+    return Observation(features=jnp.concatenate([targets, mates], 1), mask=jnp.concatenate([obs.mask, obs.mate_mask], 1))
+
+
+def learner_reset(key: jax.Array, params: EnvParams) -> tuple[Observation, TeamState]:
+    """`team_reset` with the learner's observation."""
+    state = team_reset_state(key, params)
+    return learner_observation(state, params), state
+
+
+def learner_step(key: jax.Array, state: TeamState, action: jax.Array, params: EnvParams):
+    """`team_step` with the joint action (3K,) drone-major and the learner's observation
+    (`info["final_obs"]` too): the form `jaxclass.ppo.make_trainer` takes."""
+    actions = action.reshape(params.num_drones, 3)
+    k_noise, k_reset = jax.random.split(key)
+    nxt, r, terminated, truncated, info = team_transition(state, actions, team_draw_noise(k_noise, params), params)
+    done = terminated | truncated
+    fresh = team_reset_state(k_reset, params)
+    state_out = jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), fresh, nxt)
+    final_obs = learner_observation(nxt, params)
+    obs = jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), learner_observation(fresh, params), final_obs)
+    return obs, state_out, r, terminated, truncated, dict(info, done=done, final_obs=final_obs)
