@@ -20,7 +20,9 @@ import numpy as np
 from jaxclass.files import ArtifactError
 from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
 from jaxclass.policies.sequential import as_stateful
+from jaxclass.rollout import team_actor
 from jaxclass.sim import EnvParams, reset, step_no_reset
+from jaxclass.sim.team import drone_view, team_reset, team_step_no_reset
 from jaxclass.top_down import draw_top_down
 
 
@@ -53,6 +55,32 @@ def episode_states(policy, params: EnvParams, seed: int) -> list:
     return states
 
 
+def team_episode_states(policy, params: EnvParams, seed: int, assign: str = "none") -> list:
+    """`episode_states` of a team (`params.num_drones` drones): a team policy, or one copy of a
+    one-drone policy per drone (`jaxclass.rollout.team_actor`)."""
+    key = jax.random.PRNGKey(seed)
+    k_reset, key = jax.random.split(key)
+    _, state = team_reset(k_reset, params)
+    init, act = team_actor(policy, params, assign)
+    memory = init(state)
+
+    @jax.jit
+    def one(state, memory, k):
+        k_act, k_noise = jax.random.split(k)
+        actions, memory = act(k_act, state, memory)
+        _, nxt, _, term, trunc, _ = team_step_no_reset(k_noise, state, actions, params)
+        return nxt, memory, term | trunc
+
+    states = [jax.tree_util.tree_map(np.asarray, state)]
+    for _ in range(params.max_steps):
+        key, k = jax.random.split(key)
+        state, memory, done = one(state, memory, k)
+        states.append(jax.tree_util.tree_map(np.asarray, state))
+        if bool(done):
+            break
+    return states
+
+
 def animate(states: list, params: EnvParams, out: Path, fps: int = 8, stride: int = 1, dpi: int = 100) -> int:
     """Write the animation of every `stride`-th state (the last one always included) at `dpi`;
     returns the number of frames."""
@@ -73,7 +101,8 @@ def animate(states: list, params: EnvParams, out: Path, fps: int = 8, stride: in
 
         def draw(i):
             draw_top_down(ax, states[i], params)
-            draw_drone_view(views, states[i], params, jax.random.PRNGKey(i))
+            s = states[i] if params.num_drones == 1 else drone_view(states[i], 0)  # drone 0's camera
+            draw_drone_view(views, s, params, jax.random.PRNGKey(i))
     else:
         fig, ax = plt.subplots(figsize=(6, 6))
         draw = lambda i: draw_top_down(ax, states[i], params)
@@ -100,6 +129,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--observation-model", choices=("synthetic", "cnn"),
                     help="cnn: the CNN reads the camera's crops (10 digit classes unless --env num_classes=...), "
                          "drawn beside the map; default: the trained policy's")
+    ap.add_argument("--drones", type=int, help="a team of K drones, each flown by its own copy of a one-drone policy "
+                                               "(or a team policy), every field of view in its drone's colour")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--max-steps", type=int, default=400)
     ap.add_argument("--out", type=Path, default=Path("episode.gif"))
@@ -122,10 +153,16 @@ def main(argv: list[str] | None = None) -> int:
                 changes["dynamics"] = args.dynamics
             if args.drone is not None:
                 changes["drone_model"] = "quadrotor" if args.drone == "mpc" else "first_order"
+            if args.drones is not None:
+                changes["num_drones"] = args.drones
             params = params.replace(**changes)
         except ValueError as err:
             raise UsageError(str(err))
-        states = episode_states(policy, params, args.seed)
+        if params.num_drones > 1 or getattr(policy, "team", False):
+            from jaxclass.evaluate import team_assignment
+            states = team_episode_states(policy, params, args.seed, team_assignment(policy))
+        else:
+            states = episode_states(policy, params, args.seed)
         frames = animate(states, params, args.out, args.fps, args.stride, args.dpi)
     except (UsageError, PolicySpecError, ArtifactError) as err:  # ArtifactError: a pose library or CNN weights file
         ap.error(str(err))

@@ -124,6 +124,33 @@ def assigned_views(state: TeamState, assign: str) -> EnvState:
     return views
 
 
+def team_actor(policy: Policy, params: EnvParams, assign: str = "none"):
+    """(init(state) -> memory, act(key, state, memory) -> (actions (K, 3), memory)) of a team: a
+    team policy (`team = True`) on the learner's observation, or one copy of a one-drone policy
+    (plain or with memory) per drone on its `assigned_views`."""
+    if assign not in ASSIGNMENTS:
+        raise ValueError(f"assign must be one of {ASSIGNMENTS}, got {assign!r}")
+    k_drones = params.num_drones
+    if getattr(policy, "team", False):
+        return (lambda state: jnp.int32(0)), \
+            (lambda k, state, memory: (policy(k, learner_observation(state, params), state, params), memory))
+    init, act = as_stateful(policy)
+
+    def views_obs(state):
+        views = assigned_views(state, assign)
+        return views, jax.vmap(observe, in_axes=(0, None))(views, params)
+
+    def team_init(state):
+        views, obs = views_obs(state)
+        return jax.vmap(init, in_axes=(0, 0, None))(obs, views, params)
+
+    def team_act(k, state, memory):
+        views, obs = views_obs(state)
+        return jax.vmap(act, in_axes=(0, 0, 0, None, 0))(jax.random.split(k, k_drones), obs, views, params, memory)
+
+    return team_init, team_act
+
+
 @functools.partial(jax.jit, static_argnums=(1, 2, 3, 4, 5))
 def run_team_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_episodes: int, series: bool = False,
                       assign: str = "none") -> dict:
@@ -132,27 +159,12 @@ def run_team_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_epi
     in ASSIGNMENTS). The statistics are the team's, with the same keys as `run_episodes`."""
     if assign not in ASSIGNMENTS:
         raise ValueError(f"run_team_episodes: assign must be one of {ASSIGNMENTS}, got {assign!r}")
-    k_drones = params.num_drones
-    if getattr(policy, "team", False):  # one policy for the whole team, on the learner's observation
-        def init(obs, views, p):
-            return jnp.int32(0)
-
-        def team_act(k, state, memory):
-            return policy(k, learner_observation(state, params), state, params), memory
-    else:
-        init, act = as_stateful(policy)
-
-        def team_act(k, state, memory):
-            views = assigned_views(state, assign)
-            obs = jax.vmap(observe, in_axes=(0, None))(views, params)
-            return jax.vmap(act, in_axes=(0, 0, 0, None, 0))(jax.random.split(k, k_drones), obs, views, params, memory)
+    init, team_act = team_actor(policy, params, assign)
 
     def one(k):
         k_reset, k_run = jax.random.split(k)
         _, state = team_reset(k_reset, params)
-        views = assigned_views(state, assign)
-        obs = jax.vmap(observe, in_axes=(0, None))(views, params)
-        memory = jax.vmap(init, in_axes=(0, 0, None))(obs, views, params)
+        memory = init(state)
 
         def body(carry, k_step):
             state, done, stats, memory = carry

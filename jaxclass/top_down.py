@@ -20,6 +20,7 @@ from jaxclass.sim.camera import camera_centre
 from jaxclass.sim.occlusion import line_of_sight
 
 FOV_DRAW_M = 13.0  # m, drawn length of the field-of-view wedge
+DRONE_COLOURS = ("gold", "deepskyblue", "violet", "limegreen", "orange", "turquoise")  # a team's drones, in order
 
 
 @functools.lru_cache(maxsize=8)
@@ -48,7 +49,9 @@ def _belief_colour(belief: np.ndarray) -> tuple:
 
 
 def draw_top_down(ax, state, params: EnvParams, title: bool = True) -> None:
-    """Draw one state (an `EnvState` or a dict of its arrays, unbatched) on a cleared `ax`."""
+    """Draw one state (an `EnvState`, a team's `TeamState`, or a dict of its arrays, unbatched) on
+    a cleared `ax`; a team's drones each with their field of view in their own colour
+    (`DRONE_COLOURS`), targets hollow when no drone sees them."""
     s = {k: np.asarray(state[k]) for k in ("drone_pos", "drone_yaw", "target_pos", "target_heading", "target_class",
                                             "belief", "classified", "active", "time_step")}
     from matplotlib.patches import Circle, Rectangle, Wedge
@@ -62,9 +65,13 @@ def draw_top_down(ax, state, params: EnvParams, title: bool = True) -> None:
     ax.set_yticks([])
     ax.add_patch(Rectangle((0, 0), L, L, fill=False, lw=2))
     half_fov = np.degrees(np.arctan(0.5 * params.image_width / params.focal_px))
-    yaw = float(np.degrees(s["drone_yaw"]))
-    ax.add_patch(Wedge(tuple(s["drone_pos"]), FOV_DRAW_M, yaw - half_fov, yaw + half_fov, color="gold", alpha=0.3))
-    visible = visible_targets(s, params)
+    drones_pos, drones_yaw = s["drone_pos"].reshape(-1, 2), s["drone_yaw"].reshape(-1)
+    visible = np.zeros(s["active"].shape, bool)
+    for k, (pos, yaw) in enumerate(zip(drones_pos, drones_yaw)):
+        yaw = float(np.degrees(yaw))
+        ax.add_patch(Wedge(tuple(pos), FOV_DRAW_M, yaw - half_fov, yaw + half_fov,
+                           color=DRONE_COLOURS[k % len(DRONE_COLOURS)], alpha=0.3))
+        visible |= visible_targets(dict(s, drone_pos=pos), params)
     r_draw = max(params.target_radius * 1.5, L / 100)  # readable on a 50 m arena
     for j in np.flatnonzero(s["active"]):
         colour = _belief_colour(s["belief"][j])
@@ -75,7 +82,10 @@ def draw_top_down(ax, state, params: EnvParams, title: bool = True) -> None:
         ax.plot([s["target_pos"][j][0], tip[0]], [s["target_pos"][j][1], tip[1]], color="black", lw=1)
         if s["classified"][j] and np.argmax(s["belief"][j]) != s["target_class"][j]:
             ax.plot(*s["target_pos"][j], marker="x", color="black", markersize=10)
-    ax.plot(*s["drone_pos"], marker="o", color="black", markersize=7)
+    for k, pos in enumerate(drones_pos):
+        ax.plot(*pos, marker="o", color="black", markersize=7)
+        if len(drones_pos) > 1:
+            ax.plot(*pos, marker="o", color=DRONE_COLOURS[k % len(DRONE_COLOURS)], markersize=4)
     if title:
         n = int(s["active"].sum())
         ax.set_title(f"t = {int(s['time_step']) * params.dt:5.1f} s   "

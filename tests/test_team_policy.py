@@ -121,3 +121,22 @@ def test_train_a_team_then_evaluate_it(tmp_path, capsys):
         with pytest.raises(SystemExit):
             train.main(TINY + args + ["--out", str(tmp_path / "bad")])
         assert "attention_team" in capsys.readouterr().err
+
+
+def test_render_a_team(tmp_path):
+    """`render --drones 2`: a GIF, and the team's states carry both drones (drawn each in its colour)."""
+    from jaxclass import render
+    out = tmp_path / "team.gif"
+    assert render.main(["--policy", "handcrafted", "--drones", "2", "--targets", "3", "--max-steps", "3",
+                        "--out", str(out)]) == 0
+    assert out.exists() and out.stat().st_size > 0
+    states = render.team_episode_states(handcrafted, TEAM.replace(max_steps=3), 0, "nearest")
+    assert len(states) == 4 and states[0].drone_pos.shape == (2, 2)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from jaxclass.top_down import draw_top_down
+    fig, ax = plt.subplots()
+    draw_top_down(ax, states[-1], TEAM)
+    assert len(ax.patches) >= 1 + 2 + 6  # walls, two fields of view, six targets
+    plt.close(fig)
