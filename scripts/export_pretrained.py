@@ -42,7 +42,9 @@ def main(argv=None) -> int:
         saved.append({"network": network, "params": params, "obs_dim": files.read_meta(run / "policy.npz")["obs_dim"]})
         configs.append(json.loads((run / "config.json").read_text()))
         curves.append([json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()])
-    strip = lambda c: {k: v for k, v in c.items() if k not in ("seed", "num_seeds")}
+    # a run's seed, and which seed of a warm start it began from (attention_team's init_seed), may differ
+    strip = lambda c: {k: ({f: x for f, x in v.items() if f != "init_seed"} if k == "network_config" and
+                           isinstance(v, dict) else v) for k, v in c.items() if k not in ("seed", "num_seeds")}
     if any(strip(c) != strip(configs[0]) for c in configs) or len({s["network"] for s in saved}) != 1:
         ap.error("the runs differ in more than their seed: not one policy")
     config = dict(configs[0], num_seeds=sum(c["num_seeds"] for c in configs))  # seed: the first run's
@@ -69,7 +71,8 @@ def main(argv=None) -> int:
             if any(mean_over(key, rs) for rs in curves)}
     params = jax.tree_util.tree_map(lambda *xs: np.concatenate([np.asarray(x) for x in xs]), *[s["params"] for s in saved])
     meta = {"obs_dim": saved[0]["obs_dim"], "config": config, "env_steps": rows[-1]["total_env_steps"],
-            "updates": len(rows), "run_seeds": [c["seed"] for c in configs], "train_wall_s": round(max(walls), 1),
+            "updates": len(rows), "run_seeds": [c["seed"] for c in configs],
+            "run_init_seeds": [(c.get("network_config") or {}).get("init_seed") for c in configs], "train_wall_s": round(max(walls), 1),
             "train_wall_s_per_run": [round(w, 1) for w in walls],
             "machine": describe(), "platform": platform.platform(), "command": args.command, "note": args.note,
             "last_10pct_updates": last,

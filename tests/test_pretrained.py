@@ -8,15 +8,16 @@ import pytest
 
 from jaxclass import nets, pretrained
 from jaxclass.policies.by_name import resolve_policies
-from jaxclass.rollout import run_episodes
+from jaxclass.rollout import run_episodes, run_team_episodes
 from jaxclass.sim import EnvParams
 
 # % of targets classified by the end (100 s) of the fixed episodes below, a little under what each
 # shipped policy reaches today (docs/results.md); a change that breaks a policy or the simulator
 # under it drops below.
 THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "deepsets_distill": 95.0, "lstm": 17.0, "single_target": 92.0,
-              "attention_cnn": 92.0}
-# today: attention 100.0, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8, attention_cnn 96.7
+              "attention_cnn": 92.0, "attention_team": 95.0}
+# today: attention 100.0, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8, attention_cnn 96.7,
+# attention_team 100.0 (its 2 drones)
 # (attention_cnn on the environment it records: the CNN-built pose library, ten classes)
 EPISODES = EnvParams(min_targets=5, max_targets=5)
 
@@ -53,7 +54,10 @@ def test_shipped_policy_still_classifies(name):
     the defaults where it records none."""
     [named] = resolve_policies(name)
     env = EPISODES if named.env is None else named.env.replace(min_targets=5, max_targets=5)
-    s = run_episodes(jax.random.PRNGKey(2026), named.policies[0], env, 24)
+    if getattr(named.policies[0], "team", False):  # a team policy flies its team (attention_team: 2 drones)
+        s = run_team_episodes(jax.random.PRNGKey(2026), named.policies[0], env, 24)
+    else:
+        s = run_episodes(jax.random.PRNGKey(2026), named.policies[0], env, 24)
     pct = 100.0 * float(np.sum(s["num_classified"]) / np.sum(s["num_targets"]))
     wrong = 100.0 * float(np.sum(s["num_misclassified"]) / np.sum(s["num_targets"]))
     print(f"{name}: {pct:.1f}% classified, {wrong:.1f}% wrong")
