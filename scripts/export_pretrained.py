@@ -72,7 +72,8 @@ def main(argv=None) -> int:
     params = jax.tree_util.tree_map(lambda *xs: np.concatenate([np.asarray(x) for x in xs]), *[s["params"] for s in saved])
     meta = {"obs_dim": saved[0]["obs_dim"], "config": config, "env_steps": rows[-1]["total_env_steps"],
             "updates": len(rows), "run_seeds": [c["seed"] for c in configs],
-            "run_init_seeds": [(c.get("network_config") or {}).get("init_seed") for c in configs], "train_wall_s": round(max(walls), 1),
+            "run_init_seeds": [(c.get("network_config") or {}).get("init_seed") for c in configs],
+            "train_wall_s": round(max(walls), 1),
             "train_wall_s_per_run": [round(w, 1) for w in walls],
             "machine": describe(), "platform": platform.platform(), "command": args.command, "note": args.note,
             "last_10pct_updates": last,
