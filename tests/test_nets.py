@@ -31,7 +31,7 @@ def net(request):
 
 
 def test_unknown_name_lists_known_ones():
-    with pytest.raises(ValueError, match="known: attention, deepsets, lstm, mlp, single_target"):
+    with pytest.raises(ValueError, match="known: attention, attention_team, deepsets, lstm, mlp, single_target"):
         nets.make("transformer")
     with pytest.raises(TypeError):
         nets.make("lstm", nets.AttentionConfig())

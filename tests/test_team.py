@@ -15,6 +15,10 @@ from jaxclass.sim.team import (DRONE_FIELDS, TeamState, drone_view, keep_apart, 
                                team_reset, team_step, team_step_no_reset)
 
 
+_reset = jax.jit(team_reset, static_argnums=1)
+_step_no_reset = jax.jit(team_step_no_reset, static_argnums=3)
+
+
 def _assert_same(single, team_state, k=0):
     for name in single.keys():
         a = np.asarray(getattr(single, name))
@@ -63,13 +67,14 @@ def test_keep_apart_by_hand_and_at_random():
     np.testing.assert_array_equal(np.asarray(keep_apart(far, params)), np.asarray(far))
     # four drones anywhere in the interior, on one spot included: every pair ends >= 2 m apart (to 2%)
     p4 = params.replace(num_drones=4)
+    apart = jax.jit(keep_apart, static_argnums=(1, 2))
     for seed in range(200):
         pos = jax.random.uniform(jax.random.PRNGKey(seed), (4, 2), minval=5.0, maxval=45.0)
         if seed % 4 == 0:
             pos = pos.at[1].set(pos[0])
         if seed % 4 == 1:  # crowded: within a 1 m square
             pos = 20.0 + jax.random.uniform(jax.random.PRNGKey(seed), (4, 2))
-        out = np.asarray(keep_apart(pos, p4, passes=12))
+        out = np.asarray(apart(pos, p4, 12))
         d = np.linalg.norm(out[:, None] - out[None], axis=-1) + np.eye(4) * 99
         assert d.min() >= 2.0 * 0.98, (seed, d.min())
         assert np.all((out >= 0) & (out <= p4.arena_size))
@@ -77,14 +82,14 @@ def test_keep_apart_by_hand_and_at_random():
 
 def _two_facing(params):
     """Two drones 3 m apart, facing each other, and a state from a team reset."""
-    _, s = team_reset(jax.random.PRNGKey(0), params)
+    _, s = _reset(jax.random.PRNGKey(0), params)
     return s.replace(drone_pos=jnp.array([[20.0, 25.0], [23.0, 25.0]]), drone_yaw=jnp.array([0.0, math.pi]))
 
 
 def test_drones_flying_at_each_other_keep_their_separation():
     params = EnvParams(num_drones=2, min_targets=1, max_targets=1)
     s = _two_facing(params)
-    stepk = jax.jit(team_step_no_reset, static_argnums=3)
+    stepk = _step_no_reset
     closest = 99.0
     for i in range(20):
         _, s, r, *_ = stepk(jax.random.PRNGKey(i), s, jnp.array([[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]), params)
@@ -96,7 +101,7 @@ def test_drones_flying_at_each_other_keep_their_separation():
 
 def test_teammates_in_each_drones_frame_by_hand():
     params = EnvParams(num_drones=3)
-    _, s = team_reset(jax.random.PRNGKey(0), params)
+    _, s = _reset(jax.random.PRNGKey(0), params)
     s = s.replace(drone_pos=jnp.array([[10.0, 10.0], [20.0, 10.0], [10.0, 30.0]]),
                   drone_yaw=jnp.array([math.pi / 2, 0.0, 0.0]), drone_vel=jnp.array([[0.0, 1.0], [0.0, 0.0], [2.0, 0.0]]))
     m = np.asarray(mate_features(s, params))
@@ -115,11 +120,11 @@ def test_teammates_in_each_drones_frame_by_hand():
 def test_every_drones_reading_reaches_the_team_belief():
     """A target seen only by drone 1 gets drone 1's reading; drone 0, facing away, reads nothing."""
     params = EnvParams(num_drones=2, min_targets=1, max_targets=1, error_rate=0.0, b_max=0.999)
-    _, s = team_reset(jax.random.PRNGKey(0), params)
+    _, s = _reset(jax.random.PRNGKey(0), params)
     s = s.replace(drone_pos=jnp.array([[20.0, 25.0], [26.0, 20.0]]), drone_yaw=jnp.array([math.pi, math.pi / 2]),
                   target_pos=jnp.array([[26.0, 25.0]]), target_vel=jnp.zeros((1, 2)),
                   target_heading=jnp.array([-math.pi / 2]), target_class=jnp.array([1], jnp.int32))
-    _, s1, *_ = team_step_no_reset(jax.random.PRNGKey(1), s, jnp.zeros((2, 3)), params)
+    _, s1, *_ = _step_no_reset(jax.random.PRNGKey(1), s, jnp.zeros((2, 3)), params)
     assert float(jnp.max(s1.measurement[0, 0])) == pytest.approx(0.5)  # drone 0 sees nothing
     assert float(s1.measurement[1, 0, 1]) > 0.5
     np.testing.assert_allclose(np.asarray(s1.belief[0]), np.asarray(s1.measurement[1, 0]), rtol=1e-5)
@@ -137,7 +142,7 @@ def test_team_step_jits_once_and_stays_finite():
         return team_step(key, state, actions, params)
 
     jf = jax.jit(f)
-    _, s = team_reset(jax.random.PRNGKey(0), params)
+    _, s = _reset(jax.random.PRNGKey(0), params)
     for i in range(6):
         a = jax.random.uniform(jax.random.PRNGKey(i), (3, 3), minval=-1, maxval=1)
         a = jnp.full((3, 3), jnp.nan, jnp.float32) if i == 2 else a
@@ -145,6 +150,6 @@ def test_team_step_jits_once_and_stays_finite():
         assert isinstance(s, TeamState) and np.isfinite(float(r))
         assert np.all(np.isfinite(np.asarray(obs.features))) and np.all(np.isfinite(np.asarray(s.drone_pos)))
     assert len(traces) == 1
-    batched = jax.vmap(lambda k: team_reset(k, params)[1])(jax.random.split(jax.random.PRNGKey(0), 4))
+    batched = jax.jit(jax.vmap(lambda k: team_reset(k, params)[1]))(jax.random.split(jax.random.PRNGKey(0), 4))
     assert batched.drone_pos.shape == (4, 3, 2)
     assert team_observe(s, params).features.shape == (3, 5, params.obs_dim)

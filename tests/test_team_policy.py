@@ -85,14 +85,14 @@ def test_nearest_assignment_splits_the_targets():
     assert np.all(np.asarray(assigned_views(s, "none").active) == np.asarray(s.active)[None])
 
 
-def test_evaluate_drones_cli(tmp_path):
-    from jaxclass.evaluate import main
-    assert main(["--policy", "random,handcrafted", "--targets", "3", "--episodes", "2", "--drones", "2",
-                 "--dynamics", "constant_velocity", "--out", str(tmp_path)]) == 0
-    r = json.loads((tmp_path / "results.json").read_text())
-    cell = r["methods"]["handcrafted"]["constant_velocity"]["3"]
-    assert cell["drones"] == 2 and cell["assign"] == "nearest" and r["env"]["num_drones"] == 2
-    assert r["methods"]["random"]["constant_velocity"]["3"]["assign"] == "none"
+def test_team_assignment_and_the_drones_flag(tmp_path):
+    """Sequential methods get the nearest-drone split, set policies and team policies every target;
+    `--drones 0` is refused (the team rollout itself runs in test_train_a_team_then_evaluate_it)."""
+    from jaxclass.evaluate import main, team_assignment
+    from jaxclass.policies import random_policy
+    assert team_assignment(handcrafted) == "nearest" and team_assignment(random_policy) == "none"
+    assert team_assignment(handcrafted, "none") == "none"
+    assert team_assignment(TeamNetworkPolicy(None, {}), "nearest") == "none"
     with pytest.raises(SystemExit):
         main(["--policy", "random", "--targets", "3", "--drones", "0", "--out", str(tmp_path)])
 
@@ -112,10 +112,12 @@ def test_train_a_team_then_evaluate_it(tmp_path, capsys):
     [named] = resolve_policies(str(run))
     assert isinstance(named.policies[0], TeamNetworkPolicy) and named.env.num_drones == 2
     out = tmp_path / "eval"
-    assert evaluate.main(["--policy", f"{run},attention", "--targets", "4", "--episodes", "2", "--time-s", "5",
-                          "--out", str(out)]) == 0
+    assert evaluate.main(["--policy", f"{run},attention", "--drones", "2", "--targets", "4", "--episodes", "2",
+                          "--time-s", "5", "--out", str(out)]) == 0
     res = json.loads((out / "results.json").read_text())
     assert res["env"]["num_drones"] == 2 and set(res["methods"]) == {"team", "attention"}
+    cell = res["methods"]["attention"]["constant_velocity"]["4"]
+    assert cell["drones"] == 2 and cell["assign"] == "none"
     capsys.readouterr()
     for args in (["--env", "num_drones=2"], ["--network", "attention_team"]):
         with pytest.raises(SystemExit):
@@ -124,19 +126,18 @@ def test_train_a_team_then_evaluate_it(tmp_path, capsys):
 
 
 def test_render_a_team(tmp_path):
-    """`render --drones 2`: a GIF, and the team's states carry both drones (drawn each in its colour)."""
+    """`render --drones 2` writes a GIF; a team's state is drawn with both drones' fields of view."""
     from jaxclass import render
     out = tmp_path / "team.gif"
     assert render.main(["--policy", "handcrafted", "--drones", "2", "--targets", "3", "--max-steps", "3",
                         "--out", str(out)]) == 0
     assert out.exists() and out.stat().st_size > 0
-    states = render.team_episode_states(handcrafted, TEAM.replace(max_steps=3), 0, "nearest")
-    assert len(states) == 4 and states[0].drone_pos.shape == (2, 2)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from jaxclass.top_down import draw_top_down
+    _, s = team_reset(jax.random.PRNGKey(0), TEAM)
     fig, ax = plt.subplots()
-    draw_top_down(ax, states[-1], TEAM)
-    assert len(ax.patches) >= 1 + 2 + 6  # walls, two fields of view, six targets
+    draw_top_down(ax, s, TEAM)
+    assert len(ax.patches) == 1 + 2 + 6  # walls, two fields of view, six targets
     plt.close(fig)
