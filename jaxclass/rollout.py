@@ -61,6 +61,40 @@ def run_network_episodes(key: jax.Array, network: str, net_params, params: EnvPa
     return _episodes(key, init, act, params, num_episodes, True)
 
 
+def _stats0(state) -> dict:
+    """An episode's statistics before its first step."""
+    return {
+        "num_targets": jnp.sum(state.active).astype(jnp.int32),
+        "num_classified": jnp.int32(0),
+        "num_misclassified": jnp.int32(0),
+        "episode_length": jnp.int32(0),
+        "episode_return": jnp.float32(0.0),
+        "terminated": jnp.bool_(False),
+        "max_simultaneous": jnp.int32(0),
+    }
+
+
+def _record(done, state, nxt, stats, term, info, series: bool):
+    """(state, stats, per-step series) after one step: frozen where the episode had already ended
+    (`done`), so each episode counts once with its final step's statistics."""
+    keep = lambda old, new: jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), old, new)
+    new_stats = {
+        "num_targets": info["num_targets"],
+        "num_classified": info["num_classified"],
+        "num_misclassified": info["num_misclassified"],
+        "episode_length": info["episode_length"],
+        "episode_return": info["episode_return"],
+        "terminated": term,
+        "max_simultaneous": jnp.maximum(stats["max_simultaneous"], info["num_observed_unclassified"]),
+    }
+    state, stats = keep(state, nxt), keep(stats, new_stats)
+    step_out = None
+    if series:
+        step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]),
+                    stats["num_misclassified"])
+    return state, stats, step_out
+
+
 def _episodes(key, init, act, params: EnvParams, num_episodes: int, series: bool) -> dict:
     def one(k):
         k_reset, k_run = jax.random.split(k)
@@ -71,34 +105,11 @@ def _episodes(key, init, act, params: EnvParams, num_episodes: int, series: bool
             k_act, k_noise = jax.random.split(k_step)
             action, memory = act(k_act, obs, state, params, memory)
             nxt_obs, nxt, r, term, trunc, info = step_no_reset(k_noise, state, action, params)
-            keep = lambda old, new: jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), old, new)
-            new_stats = {
-                "num_targets": info["num_targets"],
-                "num_classified": info["num_classified"],
-                "num_misclassified": info["num_misclassified"],
-                "episode_length": info["episode_length"],
-                "episode_return": info["episode_return"],
-                "terminated": term,
-                "max_simultaneous": jnp.maximum(stats["max_simultaneous"], info["num_observed_unclassified"]),
-            }
-            state = keep(state, nxt)
-            stats = keep(stats, new_stats)
-            step_out = None
-            if series:
-                step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]),
-                            stats["num_misclassified"])
+            state, stats, step_out = _record(done, state, nxt, stats, term, info, series)
             # after the end the state is frozen and the policy's actions no longer count
             return (state, nxt_obs, done | term | trunc, stats, memory), step_out
 
-        stats0 = {
-            "num_targets": jnp.sum(state.active).astype(jnp.int32),
-            "num_classified": jnp.int32(0),
-            "num_misclassified": jnp.int32(0),
-            "episode_length": jnp.int32(0),
-            "episode_return": jnp.float32(0.0),
-            "terminated": jnp.bool_(False),
-            "max_simultaneous": jnp.int32(0),
-        }
+        stats0 = _stats0(state)
         carry = (state, obs, jnp.bool_(False), stats0, init(obs, state, params))
         (_, _, _, stats, _), per_step = jax.lax.scan(body, carry, jax.random.split(k_run, params.max_steps))
         if series:
@@ -171,33 +182,10 @@ def run_team_episodes(key: jax.Array, policy: Policy, params: EnvParams, num_epi
             k_act, k_noise = jax.random.split(k_step)
             actions, memory = team_act(k_act, state, memory)
             _, nxt, r, term, trunc, info = team_step_no_reset(k_noise, state, actions, params)
-            keep = lambda old, new: jax.tree_util.tree_map(lambda a, b: jnp.where(done, a, b), old, new)
-            new_stats = {
-                "num_targets": info["num_targets"],
-                "num_classified": info["num_classified"],
-                "num_misclassified": info["num_misclassified"],
-                "episode_length": info["episode_length"],
-                "episode_return": info["episode_return"],
-                "terminated": term,
-                "max_simultaneous": jnp.maximum(stats["max_simultaneous"], info["num_observed_unclassified"]),
-            }
-            state = keep(state, nxt)
-            stats = keep(stats, new_stats)
-            step_out = None
-            if series:
-                step_out = (stats["num_classified"], jnp.where(done, 0, info["num_observed_unclassified"]),
-                            stats["num_misclassified"])
+            state, stats, step_out = _record(done, state, nxt, stats, term, info, series)
             return (state, done | term | trunc, stats, memory), step_out
 
-        stats0 = {
-            "num_targets": jnp.sum(state.active).astype(jnp.int32),
-            "num_classified": jnp.int32(0),
-            "num_misclassified": jnp.int32(0),
-            "episode_length": jnp.int32(0),
-            "episode_return": jnp.float32(0.0),
-            "terminated": jnp.bool_(False),
-            "max_simultaneous": jnp.int32(0),
-        }
+        stats0 = _stats0(state)
         (_, _, stats, _), per_step = jax.lax.scan(body, (state, jnp.bool_(False), stats0, memory),
                                                   jax.random.split(k_run, params.max_steps))
         if series:

@@ -123,10 +123,17 @@ def transition(
         time_step=t,
         episode_return=state.episode_return + r,
     )
+    return next_state, r, terminated, truncated, step_info(state, next_state, detected, params)
+
+
+def step_info(state, next_state, detected: jax.Array, params: EnvParams) -> dict:
+    """The step's `info` (docs/api.md) from the states before and after it and which targets were
+    read (`detected`, (M,)); shared by the one-drone and the team step (`jaxclass.sim.team`)."""
+    classified, belief, t = next_state.classified, next_state.belief, next_state.time_step
     n_cls = jnp.sum(classified & state.active)
     wrong = classified & state.active & (jnp.argmax(belief, axis=-1) != state.target_class)
     n_targets = jnp.sum(state.active)
-    info = {
+    return {
         "num_targets": n_targets.astype(jnp.int32),
         "num_classified": n_cls.astype(jnp.int32),
         "num_misclassified": jnp.sum(wrong).astype(jnp.int32),
@@ -136,7 +143,6 @@ def transition(
         "episode_length": t,
         "classified_fraction": n_cls / jnp.maximum(n_targets, 1),
     }
-    return next_state, r, terminated, truncated, info
 
 
 def step_no_reset(

@@ -25,7 +25,7 @@ import jax.numpy as jnp
 
 from jaxclass.sim.classifier import classify
 from jaxclass.sim.drone import fly_quadrotor, move_drone, rotate, sanitize_action, viewpoint_displacement
-from jaxclass.sim.env import StepNoise, draw_noise
+from jaxclass.sim.env import StepNoise, draw_noise, step_info
 from jaxclass.sim.fusion import fusion_weight, pool, view_novelty, view_of
 from jaxclass.sim.observation import observe
 from jaxclass.sim.params import EnvParams
@@ -240,20 +240,7 @@ def team_transition(state: TeamState, actions: jax.Array, noises: list[StepNoise
         classified=classified, measurement=jnp.stack(measurements), last_view=last_view, view_seen=view_seen,
         evidence=evidence, evidence_weight=evidence_weight, views=views, time_step=t,
         episode_return=state.episode_return + r)
-    n_cls = jnp.sum(classified & state.active)
-    wrong = classified & state.active & (jnp.argmax(belief, axis=-1) != state.target_class)
-    n_targets = jnp.sum(state.active)
-    info = {
-        "num_targets": n_targets.astype(jnp.int32),
-        "num_classified": n_cls.astype(jnp.int32),
-        "num_misclassified": jnp.sum(wrong).astype(jnp.int32),
-        "num_observed_unclassified": jnp.sum(any_detected & ~state.classified).astype(jnp.int32),
-        "time_s": t.astype(jnp.float32) * params.dt,
-        "episode_return": next_state.episode_return,
-        "episode_length": t,
-        "classified_fraction": n_cls / jnp.maximum(n_targets, 1),
-    }
-    return next_state, r, terminated, truncated, info
+    return next_state, r, terminated, truncated, step_info(state, next_state, any_detected, params)
 
 
 def team_step_no_reset(key: jax.Array, state: TeamState, actions: jax.Array, params: EnvParams = EnvParams()):
