@@ -56,14 +56,19 @@ def time_jax(params: EnvParams, n_envs: int, seconds: float, batched: bool) -> f
     _, state = jax.jit(jax.vmap(reset, in_axes=(0, None)), static_argnums=1)(
         jax.random.split(jax.random.PRNGKey(0), n_envs), params)
     chunk = int(np.clip(200_000 // n_envs, 10, 1000))
-    run = _jax_rollout(params, n_envs, chunk, batched)
+    return _steps_per_s(_jax_rollout(params, n_envs, chunk, batched), state, chunk * n_envs, seconds)
+
+
+def _steps_per_s(run, state, steps_per_call: int, seconds: float) -> float:
+    """Episode steps/s of `run(key, state) -> (state, _)` (one chunk per call), compilation and a
+    warm-up call excluded, timed for at least `seconds`."""
     key = jax.random.PRNGKey(1)
     state, _ = jax.block_until_ready(run(key, state))  # compile + warm up
     steps, t0 = 0, time.perf_counter()
     while True:
         key, k = jax.random.split(key)
         state, _ = jax.block_until_ready(run(k, state))
-        steps += chunk * n_envs
+        steps += steps_per_call
         if time.perf_counter() - t0 >= seconds:
             return steps / (time.perf_counter() - t0)
 
@@ -86,15 +91,7 @@ def time_team(params: EnvParams, n_envs: int, seconds: float) -> float:
 
         return jax.lax.scan(body, state, jax.random.split(key, chunk))
 
-    key = jax.random.PRNGKey(1)
-    state, _ = jax.block_until_ready(run(key, state))
-    steps, t0 = 0, time.perf_counter()
-    while True:
-        key, k = jax.random.split(key)
-        state, _ = jax.block_until_ready(run(k, state))
-        steps += chunk * n_envs
-        if time.perf_counter() - t0 >= seconds:
-            return steps / (time.perf_counter() - t0)
+    return _steps_per_s(run, state, chunk * n_envs, seconds)
 
 
 def main_team(args, info) -> int:

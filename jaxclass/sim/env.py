@@ -13,7 +13,7 @@ import jax
 import jax.numpy as jnp
 
 from jaxclass.sim.classifier import classify
-from jaxclass.sim.fusion import fusion_weight, pool, view_novelty, view_of
+from jaxclass.sim.fusion import FUSION_FIELDS, fuse_readings, newly_classified, view_of
 from jaxclass.sim.drone import (
     fly_quadrotor,
     move_drone,
@@ -58,6 +58,17 @@ def reset(key: jax.Array, params: EnvParams = EnvParams()) -> tuple[Observation,
     return observe(state, params), state
 
 
+def move_all_targets(state, goal_u, params: EnvParams):
+    """(pos, vel, heading, goal) of every target after one step of `params.dynamics` (walkers draw
+    new goals from `goal_u`; constant-velocity targets keep theirs)."""
+    if params.has_goals:
+        return move_walkers(state.target_pos, state.target_vel, state.target_heading, state.target_goal,
+                            state.target_desired_speed, state.target_static, state.active, goal_u, params)
+    pos, vel, heading = move_targets(state.target_pos, state.target_vel, state.target_heading, state.target_static,
+                                     state.active, params)
+    return pos, vel, heading, state.target_goal
+
+
 def transition(
     state: EnvState, action: jax.Array, noise: StepNoise, params: EnvParams
 ) -> tuple[EnvState, jax.Array, jax.Array, jax.Array, dict]:
@@ -74,30 +85,13 @@ def transition(
     else:
         drone_pos, drone_yaw, drone_vel = move_drone(state.drone_pos, state.drone_yaw, d_body, dyaw, params)
         quad_state, mpc_z = state.quad_state, state.mpc_z
-    if params.has_goals:
-        pos, vel, heading, goal = move_walkers(
-            state.target_pos, state.target_vel, state.target_heading, state.target_goal, state.target_desired_speed,
-            state.target_static, state.active, noise.goal_u, params)
-    else:
-        pos, vel, heading = move_targets(
-            state.target_pos, state.target_vel, state.target_heading, state.target_static, state.active, params
-        )
-        goal = state.target_goal
+    pos, vel, heading, goal = move_all_targets(state, noise.goal_u, params)
     probs, detected = classify(drone_pos, drone_yaw, pos, heading, state.target_class, state.active, noise.wrong_u,
                                params, state.target_image, noise.pixel)
-    fuse = state.active & ~state.classified
-    view = view_of(drone_pos, pos, heading)
-    weight = fusion_weight(view, state.last_view, state.view_seen, params)
-    pooled, pooled_ev, pooled_w = pool(state.belief, state.evidence, state.evidence_weight, probs, weight, params)
-    belief = jnp.where(fuse[:, None], pooled, state.belief)
-    evidence = jnp.where(fuse[:, None], pooled_ev, state.evidence)
-    evidence_weight = jnp.where(fuse, pooled_w, state.evidence_weight)
-    fused = fuse & detected
-    last_view = jnp.where(fused[:, None], view, state.last_view)
-    views = state.views + jnp.where(fused, view_novelty(view, state.last_view, state.view_seen, params), 0.0)
-    view_seen = state.view_seen | fused
-    confirmed = views >= params.min_views - 1e-6
-    classified = state.classified | (state.active & confirmed & (jnp.max(belief, axis=-1) > params.b_max))
+    fusion = fuse_readings({k: getattr(state, k) for k in FUSION_FIELDS}, probs, detected,
+                           view_of(drone_pos, pos, heading), state.active & ~state.classified, params)
+    classified = newly_classified(state, fusion, params)
+    belief = fusion["belief"]
     r = reward_fn(state.belief, belief, state.classified, classified, state.active, d_body, dyaw, params)
     t = state.time_step + 1
     terminated = jnp.all(classified | ~state.active)
@@ -112,16 +106,11 @@ def transition(
         target_vel=vel,
         target_heading=heading,
         target_goal=goal,
-        belief=belief,
         classified=classified,
         measurement=probs,
-        last_view=last_view,
-        view_seen=view_seen,
-        evidence=evidence,
-        evidence_weight=evidence_weight,
-        views=views,
         time_step=t,
         episode_return=state.episode_return + r,
+        **fusion,
     )
     return next_state, r, terminated, truncated, step_info(state, next_state, detected, params)
 

@@ -92,3 +92,33 @@ def pool(belief: jnp.ndarray, evidence: jnp.ndarray, evidence_weight: jnp.ndarra
         new_evidence = jnp.where((w > evidence_weight)[:, None], log_p, evidence)
     logits = jnp.log(jnp.maximum(belief, _TINY)) + new_evidence - evidence
     return jax.nn.softmax(logits, axis=-1), new_evidence, total
+
+
+FUSION_FIELDS = ("belief", "evidence", "evidence_weight", "last_view", "view_seen", "views")  # of EnvState
+
+
+def fuse_readings(fusion: dict, probs: jnp.ndarray, detected: jnp.ndarray, view: jnp.ndarray, fuse: jnp.ndarray,
+                  params: EnvParams) -> dict:
+    """One camera's readings `probs` (M, C) (`detected` (M,), taken from `view`, `view_of`) fused
+    into the targets where `fuse` (active and not yet classified): the per-target fusion state
+    {FUSION_FIELDS} after them. The one-drone step calls it once, a team's step once per drone."""
+    weight = fusion_weight(view, fusion["last_view"], fusion["view_seen"], params)
+    belief, evidence, evidence_weight = pool(fusion["belief"], fusion["evidence"], fusion["evidence_weight"], probs,
+                                             weight, params)
+    fused = fuse & detected
+    return {
+        "belief": jnp.where(fuse[:, None], belief, fusion["belief"]),
+        "evidence": jnp.where(fuse[:, None], evidence, fusion["evidence"]),
+        "evidence_weight": jnp.where(fuse, evidence_weight, fusion["evidence_weight"]),
+        "last_view": jnp.where(fused[:, None], view, fusion["last_view"]),
+        "view_seen": fusion["view_seen"] | fused,
+        "views": fusion["views"] + jnp.where(fused, view_novelty(view, fusion["last_view"], fusion["view_seen"],
+                                                                   params), 0.0),
+    }
+
+
+def newly_classified(state, fusion: dict, params: EnvParams) -> jnp.ndarray:
+    """(M,) classified flags after the fusion: sticky, and set where the belief passes b_max once
+    the target has `min_views` distinct views."""
+    confirmed = fusion["views"] >= params.min_views - 1e-6
+    return state.classified | (state.active & confirmed & (jnp.max(fusion["belief"], axis=-1) > params.b_max))

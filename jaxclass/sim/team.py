@@ -25,14 +25,13 @@ import jax.numpy as jnp
 
 from jaxclass.sim.classifier import classify
 from jaxclass.sim.drone import fly_quadrotor, move_drone, rotate, sanitize_action, viewpoint_displacement
-from jaxclass.sim.env import StepNoise, draw_noise, step_info
-from jaxclass.sim.fusion import fusion_weight, pool, view_novelty, view_of
+from jaxclass.sim.env import StepNoise, draw_noise, move_all_targets, step_info
+from jaxclass.sim.fusion import FUSION_FIELDS, fuse_readings, newly_classified, view_of
 from jaxclass.sim.observation import observe
 from jaxclass.sim.params import EnvParams
 from jaxclass.sim.randomize import reset_state
 from jaxclass.sim.reward import reward as reward_fn
 from jaxclass.sim.state import EnvState, Observation
-from jaxclass.sim.targets import move_targets, move_walkers
 
 DRONE_FIELDS = ("drone_pos", "drone_yaw", "drone_vel", "quad_state", "mpc_z", "measurement")
 MATE_DIM = 6  # features of one teammate (`mate_features`)
@@ -199,35 +198,18 @@ def team_transition(state: TeamState, actions: jax.Array, noises: list[StepNoise
         drone_vel = drone_vel + (apart - drone_pos) / params.dt
         quad_state = quad_state.at[:, :2].add(apart - drone_pos) if params.drone_model == "quadrotor" else quad_state
         drone_pos = apart
-    if params.has_goals:
-        pos, vel, heading, goal = move_walkers(
-            state.target_pos, state.target_vel, state.target_heading, state.target_goal, state.target_desired_speed,
-            state.target_static, state.active, noises[0].goal_u, params)
-    else:
-        pos, vel, heading = move_targets(
-            state.target_pos, state.target_vel, state.target_heading, state.target_static, state.active, params)
-        goal = state.target_goal
+    pos, vel, heading, goal = move_all_targets(state, noises[0].goal_u, params)
     fuse = state.active & ~state.classified
-    belief, evidence, evidence_weight = state.belief, state.evidence, state.evidence_weight
-    last_view, view_seen, views = state.last_view, state.view_seen, state.views
+    fusion = {k: getattr(state, k) for k in FUSION_FIELDS}
     measurements, any_detected = [], jnp.zeros_like(state.active)
     for k in range(k_drones):
         probs, detected = classify(drone_pos[k], drone_yaw[k], pos, heading, state.target_class, state.active,
                                    noises[k].wrong_u, params, state.target_image, noises[k].pixel)
-        view = view_of(drone_pos[k], pos, heading)
-        weight = fusion_weight(view, last_view, view_seen, params)
-        pooled, pooled_ev, pooled_w = pool(belief, evidence, evidence_weight, probs, weight, params)
-        belief = jnp.where(fuse[:, None], pooled, belief)
-        evidence = jnp.where(fuse[:, None], pooled_ev, evidence)
-        evidence_weight = jnp.where(fuse, pooled_w, evidence_weight)
-        fused = fuse & detected
-        views = views + jnp.where(fused, view_novelty(view, last_view, view_seen, params), 0.0)
-        last_view = jnp.where(fused[:, None], view, last_view)
-        view_seen = view_seen | fused
+        fusion = fuse_readings(fusion, probs, detected, view_of(drone_pos[k], pos, heading), fuse, params)
         measurements.append(probs)
         any_detected = any_detected | detected
-    confirmed = views >= params.min_views - 1e-6
-    classified = state.classified | (state.active & confirmed & (jnp.max(belief, axis=-1) > params.b_max))
+    classified = newly_classified(state, fusion, params)
+    belief = fusion["belief"]
     r = reward_fn(state.belief, belief, state.classified, classified, state.active, moves[0][0], moves[0][1], params)
     for k in range(1, k_drones):
         r = r - params.w_a * (jnp.linalg.norm(moves[k][0]) + jnp.abs(moves[k][1]))
@@ -236,10 +218,8 @@ def team_transition(state: TeamState, actions: jax.Array, noises: list[StepNoise
     truncated = (t >= params.max_steps) & ~terminated
     next_state = state.replace(
         drone_pos=drone_pos, drone_yaw=drone_yaw, drone_vel=drone_vel, quad_state=quad_state, mpc_z=mpc_z,
-        target_pos=pos, target_vel=vel, target_heading=heading, target_goal=goal, belief=belief,
-        classified=classified, measurement=jnp.stack(measurements), last_view=last_view, view_seen=view_seen,
-        evidence=evidence, evidence_weight=evidence_weight, views=views, time_step=t,
-        episode_return=state.episode_return + r)
+        target_pos=pos, target_vel=vel, target_heading=heading, target_goal=goal, classified=classified,
+        measurement=jnp.stack(measurements), time_step=t, episode_return=state.episode_return + r, **fusion)
     return next_state, r, terminated, truncated, step_info(state, next_state, any_detected, params)
 
 
