@@ -10,12 +10,15 @@ from jaxclass.mpc import (MPCParams, QuadrotorParams, closed_loop, closed_loop_c
 from jaxclass.mpc.dynamics import INTEGRATORS
 from jaxclass.mpc.lqr import closed_loop_lqr
 from jaxclass.mpc.params import INTEGRATOR_NAMES
+from conftest import OPTIMISED
 
 Q, M = QuadrotorParams(), MPCParams()  # the default prediction model: midpoint
 RK4, MIDPOINT = M.replace(integrator="rk4"), M.replace(integrator="midpoint")  # the closed-loop bars hold for both
 U_MAX = np.asarray(Q.u_max, np.float32)
 fly = jax.jit(closed_loop, static_argnums=(2, 3, 4))
 fly_many = jax.jit(jax.vmap(closed_loop, in_axes=(0, 0, None, None, None)), static_argnums=(2, 3, 4))
+fly_many_optimised = jax.jit(jax.vmap(closed_loop, in_axes=(0, 0, None, None, None)), static_argnums=(2, 3, 4),
+                             compiler_options=OPTIMISED)  # runtime-bound: 48 drones x 200 steps
 
 
 def _starts(n, seed, radius=3.0):
@@ -96,17 +99,18 @@ def test_inputs_never_leave_the_box(mpc):
 
 
 @pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
-def test_reaches_static_goals_from_random_starts(mpc):
-    """24 starts (4 seeds x 6): with the terminal term's floor at 0.01 the yaw input chattered near
-    the goal (up to 8 deg in the last second on 60 starts, on AMD and Intel CPUs alike); with the
-    default floor the worst of 60 starts was 0.8 deg and 8 mm (docs/mpc.md)."""
-    x0 = jnp.concatenate([_starts(6, s) for s in (2, 3, 4, 5)])
-    goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (24, 1))
-    xs, _, _ = fly_many(x0, goals, 100, Q, mpc)  # 5 s; the drone itself integrates with RK4
-    late = np.asarray(xs[:, 80:])  # the last second
+def test_reaches_static_goals_from_random_starts_and_holds_them(mpc):
+    """48 starts (8 seeds x 6), 10 s: once 5 s have passed the drone holds its goal within 5 cm and
+    2 deg of yaw for the next 5 s (issue 26's bar). With the terminal term's floor at 0.01 the yaw
+    input chattered at hover (a settled drone swung to +8 and -7 deg); with the default floor the
+    worst of 144 starts over 24 seeds was 1.2 deg and 9 mm with either model (docs/mpc.md)."""
+    x0 = jnp.concatenate([_starts(6, s) for s in range(2, 10)])
+    goals = jnp.tile(jnp.array([[0.0, 0.0, 4.0, 0.0]]), (48, 1))
+    xs, _, _ = fly_many_optimised(x0, goals, 200, Q, mpc)  # the drone itself integrates with RK4
+    late = np.asarray(xs[:, 100:])  # from 5 s to 10 s
     pos_err = np.linalg.norm(late[..., :3] - np.asarray(goals[:, None, :3]), axis=-1)
     yaw_err = np.degrees(np.abs((late[..., 8] + np.pi) % (2 * np.pi) - np.pi))
-    assert pos_err.max() < 0.1 and yaw_err.max() < 5.0, (pos_err.max(), yaw_err.max())
+    assert pos_err.max() < 0.05 and yaw_err.max() < 2.0, (pos_err.max(), yaw_err.max())
 
 
 def test_warm_start_needs_fewer_iterations():
