@@ -259,6 +259,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--assign", choices=("auto", "none", "nearest"), default="auto",
                     help="with --drones: how the copies share targets (auto: nearest-drone split for sequential "
                          "methods, every target for set policies)")
+    ap.add_argument("--search", action="append", default=[], metavar="FIELD=VALUE",
+                    help="a setting of --policy search (jaxclass.policies.search.Search), e.g. samples=32 (repeatable)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--time-s", type=float, default=75.0, help="time at which the classified share is read (s)")
     ap.add_argument("--out", type=Path, default=Path("eval"))
@@ -283,7 +285,7 @@ def main(argv: list[str] | None = None) -> int:
             raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
         if not 0 < args.time_s <= EnvParams().max_steps * EnvParams().dt:
             raise UsageError(f"--time-s must be in (0, {EnvParams().max_steps * EnvParams().dt:g}], got {args.time_s}")
-        named = resolve_policies(args.policy)
+        named = resolve_policies(args.policy, args.search)
         if not named:
             raise UsageError("--policy: give at least one policy")
         targets = _ints(args.targets)

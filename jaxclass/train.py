@@ -103,8 +103,9 @@ def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
 
 def warm_started(net_init, network_config):
     """`net_init` with the target encoder, pooling and heads of the shipped policy
-    `network_config.init_from` (its seed `init_seed`) copied in: the team network then starts as
-    independent copies of that policy (`jaxclass.nets.attention_team_policy`)."""
+    `network_config.init_from` (its seed `init_seed`) copied in: the attention network then starts
+    as that policy (fine-tuning), the team network as independent copies of it
+    (`jaxclass.nets.attention_team_policy`)."""
     name = getattr(network_config, "init_from", "")
     if not name:
         return net_init
@@ -131,7 +132,7 @@ def _build(config: TrainConfig, phase: Phase, env_step_batch, num_devices: int):
     env_reset = reset
     if config.network == "attention_team":  # a team of drones: the joint action, the team's observation
         env_reset, env_step_batch = learner_reset, jax.vmap(learner_step, in_axes=(0, 0, 0, None))
-        net_init = warm_started(net_init, config.network_config)
+    net_init = warm_started(net_init, config.network_config)
     tr = make_trainer(config, env_params, env_reset, apply, net_init, env_params.obs_dim, step_batch=env_step_batch,
                       axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
     s = config.num_seeds

@@ -16,7 +16,7 @@ import jax.numpy as jnp
 from jaxclass.nets.attention import multi_head_attention
 from jaxclass.nets.attention_batched import attention_batch
 from jaxclass.nets.blocks import init_ln_res_ln, ln_res_ln
-from jaxclass.nets.config_checks import check_dims
+from jaxclass.nets.config_checks import check_dims, check_warm_start
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.set_encoder import init_sab, sab
@@ -38,9 +38,15 @@ class AttentionConfig:
     # "bfloat16" trains 1.14-1.17x faster here but ended the distill recipe 5-6 points behind
     # float32 at 10-20 targets (docs/training.md): a speed/quality trade, off by default
     matmul_dtype: str = "float32"
+    # a shipped attention policy whose parameters start training ("" = a random start; the trainer
+    # copies them in, `jaxclass.train.warm_started`), and which of its training seeds: fine-tuning
+    # for another observation model or fusion rule (issue 24)
+    init_from: str = ""
+    init_seed: int = 0
 
     def __post_init__(self):
         check_dims(self, "num_heads", "head_dim")
+        check_warm_start(self)
         check_choice(self, "matmul_dtype", MATMUL_DTYPES)
         if not self.log_std_min <= self.log_std_init <= self.log_std_max:
             raise ValueError(f"{type(self).__name__}.log_std_init must be in [log_std_min, log_std_max] = "

@@ -22,7 +22,7 @@ import jax.numpy as jnp
 
 from jaxclass.nets.attention import multi_head_attention
 from jaxclass.nets.attention_policy import init_pma, pma
-from jaxclass.nets.config_checks import check_dims
+from jaxclass.nets.config_checks import check_dims, check_warm_start
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.set_encoder import init_sab, sab
@@ -44,10 +44,7 @@ class AttentionTeamConfig:
 
     def __post_init__(self):
         check_dims(self, "num_heads", "head_dim")
-        if not isinstance(self.init_from, str):
-            raise ValueError(f"AttentionTeamConfig.init_from must be a shipped policy name or '', got {self.init_from!r}")
-        if isinstance(self.init_seed, bool) or not isinstance(self.init_seed, int) or self.init_seed < 0:
-            raise ValueError(f"AttentionTeamConfig.init_seed must be an integer >= 0, got {self.init_seed!r}")
+        check_warm_start(self)
 
 
 def make_attention_team(config: AttentionTeamConfig):

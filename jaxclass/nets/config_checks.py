@@ -17,3 +17,11 @@ def check_hidden(config, name: str = "hidden", hi: int = 4096) -> None:
     v = getattr(config, name)
     if not v or any(isinstance(h, bool) or not isinstance(h, int) or not 1 <= h <= hi for h in v):
         raise ValueError(f"{type(config).__name__}.{name} must be a non-empty tuple of ints in [1, {hi}], got {v!r}")
+
+
+def check_warm_start(config) -> None:
+    """`init_from` is a shipped policy's name or "" (a random start); `init_seed` an int >= 0."""
+    if not isinstance(config.init_from, str):
+        raise ValueError(f"{type(config).__name__}.init_from must be a shipped policy name or '', got {config.init_from!r}")
+    if isinstance(config.init_seed, bool) or not isinstance(config.init_seed, int) or config.init_seed < 0:
+        raise ValueError(f"{type(config).__name__}.init_seed must be an integer >= 0, got {config.init_seed!r}")

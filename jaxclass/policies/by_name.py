@@ -8,7 +8,9 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-from jaxclass import pretrained, settings
+import jax
+
+from jaxclass import nets, pretrained, settings
 from jaxclass.files import ArtifactError
 from jaxclass.policies.handcrafted import handcrafted, random_policy
 from jaxclass.policies.networks import load_policy, load_shipped, teacher_policy
@@ -20,6 +22,8 @@ from jaxclass.sim.classifier import check_observation_files
 POLICY_FILE = "policy.npz"  # in a run folder of python -m jaxclass.train
 BUILTIN = {"random": random_policy, "handcrafted": handcrafted, "planner": planner}
 NEAREST = "single_target_nearest"  # the shipped single-target network without the sequential memory
+SEARCH = "search"  # jaxclass.policies.search.Search around the shipped attention policy, one per training seed
+SEARCH_PRIOR = "attention"
 
 
 class PolicySpecError(ValueError):
@@ -38,10 +42,36 @@ class NamedPolicy:
     fixed_targets: int | None = None
 
 
-def resolve_policies(spec: str) -> list[NamedPolicy]:
-    """Comma-separated names -> one `NamedPolicy` each, in order."""
+def search_policies(search_texts: list[str] = ()) -> NamedPolicy:
+    """`search`: the search (`jaxclass.policies.search`) around each training seed of the shipped
+    attention policy, its settings from `--search FIELD=VALUE` assignments (a ValueError names the
+    flag and the field)."""
+    from jaxclass.policies.search import Search
+
+    trained = load_shipped(SEARCH_PRIOR)
+    _, apply = nets.make(trained.network, trained.network_config)
+    seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
+    first = Search(apply, jax.tree_util.tree_map(lambda x: x[0], trained.params))
+    try:
+        for text in search_texts:
+            first = settings.assign(first, text, "--search")
+    except ValueError as err:
+        raise PolicySpecError(str(err)) from None
+    policies = [dataclasses.replace(first, net_params=jax.tree_util.tree_map(lambda x, i=i: x[i], trained.params))
+                for i in range(seeds)]
+    return NamedPolicy(SEARCH, policies, trained.env)
+
+
+def resolve_policies(spec: str, search_texts: list[str] = ()) -> list[NamedPolicy]:
+    """Comma-separated names -> one `NamedPolicy` each, in order (`search` with its
+    `--search FIELD=VALUE` settings)."""
     out = []
     for name in [s for s in spec.split(",") if s]:
+        if name == SEARCH:
+            out.append(search_policies(search_texts))
+            continue
+        if search_texts and SEARCH not in spec.split(","):
+            raise PolicySpecError("--search sets the search's fields: add 'search' to --policy")
         if name in BUILTIN:
             out.append(NamedPolicy(name, [BUILTIN[name]]))
             continue

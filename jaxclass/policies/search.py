@@ -1,0 +1,113 @@
+"""Search with a policy as its prior (issue 28): an upper reference that reads the true state.
+
+Every `replan` steps the search samples `samples` perturbations of the prior policy: sequence i
+adds `noise * eps_i[t]` (eps ~ N(0, 1), per action component, on the [-1, 1] action box) to the
+prior's own action for the first `perturb_steps` steps, and the prior alone flies the rest of the
+`horizon`. Each sequence is simulated from the true state with `jaxclass.sim.transition`, the
+prior closed-loop on the simulated observations, all sequences sharing the classifier's and the
+targets' random draws (common random numbers: they differ only by their actions); the score is
+the paper's reward (eq. 5) discounted by `gamma` over the simulated steps (zero after the episode
+ends) plus, where `bootstrap`, gamma ** horizon times the prior network's value estimate of the
+last simulated state (its critic, trained with the same gamma): what the prior would collect
+after the horizon. The search then flies the best sequence's perturbations on top of the prior until the
+next plan. Sequence 0 is the prior itself and sequence 1 the previous plan's best, shifted by the
+steps flown, so the chosen plan never scores below the prior's on the simulated draws.
+
+Cost per plan: samples x horizon simulated steps and prior evaluations (batched over samples);
+per step of the episode, that over `replan`. A reference, not a deployable policy: it reads the
+true state and simulates the future (as `jaxclass.policies.planner` does).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass.sim import draw_noise, observe, transition
+from jaxclass.validate import check_float, check_int
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class Search:
+    """Policy with memory: carry = (perturbations of the current plan (perturb_steps, 3), steps
+    flown since it was made). The prior is a network: `apply(net_params, features, mask) ->
+    (mean, log_std, value)` (`jaxclass.nets.make`); it acts with its mean, clipped to the box."""
+
+    apply: object
+    net_params: dict
+    samples: int = 16  # sequences per plan, the prior and the previous plan among them
+    horizon: int = 24  # simulated steps per sequence (6 s at dt = 0.25 s)
+    perturb_steps: int = 8  # steps of each sequence that carry perturbations (2 s)
+    noise: float = 0.3  # std of the perturbations, in units of the [-1, 1] action box
+    replan: int = 2  # steps between plans (0.5 s)
+    gamma: float = 0.99  # discount of the score (the prior's training discount)
+    bootstrap: bool = True  # add the prior's value of the last simulated state
+    name: str = "search"
+    stateful = True
+
+    def __post_init__(self):
+        check_int(self, "samples", 2, 4096)
+        check_int(self, "horizon", 1, 10**4)
+        check_int(self, "perturb_steps", 1, 10**4)
+        check_int(self, "replan", 1, 10**4)
+        check_float(self, "noise", 0.0, 2.0)
+        check_float(self, "gamma", 0.0, 1.0)
+        if self.replan > self.perturb_steps:
+            raise ValueError(f"Search.replan must be in [1, perturb_steps = {self.perturb_steps}] (the plan's "
+                             f"perturbations must last until the next plan), got {self.replan}")
+        if self.perturb_steps > self.horizon:
+            raise ValueError(f"Search.perturb_steps must be in [1, horizon = {self.horizon}], got {self.perturb_steps}")
+
+    def init(self, obs, state, params):
+        return jnp.zeros((self.perturb_steps, 3), jnp.float32), jnp.int32(self.replan)
+
+    def _net(self, obs):
+        mean, _, value = self.apply(self.net_params, obs.features, obs.mask)
+        return jnp.clip(mean, -1.0, 1.0), value
+
+    def _act(self, obs, delta):
+        return jnp.clip(self._net(obs)[0] + delta, -1.0, 1.0)
+
+    def scores(self, key, state, params, perturbations):
+        """Score (module docstring) of each of the (S, perturb_steps, 3) perturbation sequences,
+        simulated from `state` with shared random draws: (S,)."""
+        keys = jax.random.split(key, self.horizon)
+        pad = jnp.zeros((perturbations.shape[0], self.horizon - self.perturb_steps, 3), jnp.float32)
+        deltas = jnp.swapaxes(jnp.concatenate([perturbations, pad], axis=1), 0, 1)  # (H, S, 3)
+
+        def one(delta_seq):
+            def body(carry, xs):
+                s, ret, disc, done = carry
+                k, delta = xs
+                a = self._act(observe(s, params), delta)
+                nxt, r, term, trunc, _ = transition(s, a, draw_noise(k, params), params)
+                s = jax.tree_util.tree_map(lambda old, new: jnp.where(done, old, new), s, nxt)
+                ret = ret + jnp.where(done, 0.0, disc * r)
+                return (s, ret, disc * self.gamma, done | term | trunc), None
+
+            init = (state, jnp.float32(0.0), jnp.float32(1.0), jnp.bool_(False))
+            (s, ret, disc, done), _ = jax.lax.scan(body, init, (keys, delta_seq))
+            if self.bootstrap:
+                ret = ret + jnp.where(done, 0.0, disc * self._net(observe(s, params))[1])
+            return ret
+
+        return jax.vmap(one, in_axes=1)(deltas)
+
+    def plan(self, key, state, params, previous):
+        """The best of: no perturbation (the prior), `previous` (the last plan, already shifted)
+        and samples - 2 random sequences; returns it (perturb_steps, 3)."""
+        k_eps, k_sim = jax.random.split(key)
+        eps = self.noise * jax.random.normal(k_eps, (self.samples - 2, self.perturb_steps, 3))
+        cands = jnp.concatenate([jnp.zeros((1, self.perturb_steps, 3)), previous[None], eps])
+        return cands[jnp.argmax(self.scores(k_sim, state, params, cands))]
+
+    def __call__(self, key, obs, state, params, carry):
+        current, flown = carry
+        need = flown >= self.replan
+        shifted = jnp.concatenate([current[self.replan:], jnp.zeros((self.replan, 3))])
+        current, flown = jax.lax.cond(need, lambda: (self.plan(key, state, params, shifted), jnp.int32(0)),
+                                      lambda: (current, flown))
+        action = self._act(obs, current[flown])
+        return action, (current, flown + 1)

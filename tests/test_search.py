@@ -1,0 +1,93 @@
+"""The search around a policy (jaxclass/policies/search.py): its score against a step-by-step
+reference, the prior recovered without perturbations, the plan never worse than the prior on the
+simulated draws, settings checks and `evaluate --policy search`. (Whether it beats the policy is
+an experiment: docs/search.md.)"""
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from jaxclass import nets
+from jaxclass.evaluate import main as evaluate_main
+from jaxclass.policies.search import Search
+from jaxclass.rollout import run_episodes
+from jaxclass.sim import EnvParams, draw_noise, observe, reset, transition
+
+PARAMS = EnvParams(max_targets=4, min_targets=4)
+NET, NET_CONFIG = "attention", nets.default_config("attention")
+_, APPLY = nets.make(NET, NET_CONFIG)
+NET_PARAMS = nets.make(NET, NET_CONFIG)[0](jax.random.PRNGKey(1), PARAMS.obs_dim)
+SMALL = dict(samples=4, horizon=6, perturb_steps=3, replan=2, noise=0.4)
+
+
+@jax.jit
+def _prior_action(s):
+    obs = observe(s, PARAMS)
+    mean, _, value = APPLY(NET_PARAMS, obs.features, obs.mask)
+    return jnp.clip(mean, -1.0, 1.0), value
+
+
+_transition = jax.jit(lambda s, a, k: transition(s, a, draw_noise(k, PARAMS), PARAMS))
+
+
+def test_score_equals_a_step_by_step_reference():
+    """Discounted reward plus the critic's value at the horizon, computed by a Python loop over
+    `transition` with the keys the search splits, for the prior and a perturbed sequence."""
+    search = Search(APPLY, NET_PARAMS, **SMALL)
+    _, state = reset(jax.random.PRNGKey(3), PARAMS)
+    key = jax.random.PRNGKey(4)
+    perturb = jnp.stack([jnp.zeros((3, 3)), 0.5 * jnp.ones((3, 3))])
+    got = np.asarray(jax.jit(search.scores, static_argnums=2)(key, state, PARAMS, perturb))
+    keys = jax.random.split(key, search.horizon)
+    for i in range(2):
+        s, ret, disc = state, 0.0, 1.0
+        for t in range(search.horizon):
+            delta = perturb[i, t] if t < search.perturb_steps else jnp.zeros(3)
+            a = jnp.clip(_prior_action(s)[0] + delta, -1.0, 1.0)
+            s, r, term, trunc, _ = _transition(s, a, keys[t])
+            ret += disc * float(r)
+            disc *= search.gamma
+            assert not (bool(term) or bool(trunc))  # 6 steps from a reset: no end to mask here
+        ret += disc * float(_prior_action(s)[1])
+        np.testing.assert_allclose(got[i], ret, rtol=1e-4, atol=1e-3)
+    assert abs(got[0] - got[1]) > 1e-3  # the perturbation changed the score: the check means something
+
+
+def test_without_noise_it_flies_the_prior():
+    key, params = jax.random.PRNGKey(5), PARAMS.replace(max_steps=12)
+    prior = lambda k, obs, s, p: jnp.clip(APPLY(NET_PARAMS, obs.features, obs.mask)[0], -1.0, 1.0)
+    base = run_episodes(key, prior, params, 2, series=True)
+    quiet = run_episodes(key, Search(APPLY, NET_PARAMS, **dict(SMALL, noise=0.0)), params, 2, series=True)
+    np.testing.assert_allclose(np.asarray(quiet["episode_return"]), np.asarray(base["episode_return"]), rtol=1e-5)
+
+
+def test_the_plan_scores_at_least_the_prior():
+    search = Search(APPLY, NET_PARAMS, **SMALL)
+    _, state = reset(jax.random.PRNGKey(6), PARAMS)
+    key = jax.random.PRNGKey(7)
+    best = jax.jit(search.plan, static_argnums=2)(key, state, PARAMS, jnp.zeros((3, 3)))
+    _, k_sim = jax.random.split(key)
+    s_best, s_prior = search.scores(k_sim, state, PARAMS, jnp.stack([best, jnp.zeros((3, 3))]))
+    assert float(s_best) >= float(s_prior) - 1e-4
+    assert float(jnp.max(jnp.abs(best))) > 0.0  # from a fresh start some perturbation beat the prior here
+
+
+@pytest.mark.parametrize("field,value", [("samples", 1), ("horizon", 0), ("noise", -0.1), ("gamma", 1.5),
+                                         ("replan", 4), ("perturb_steps", 7)])
+def test_bad_settings_name_the_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        Search(APPLY, NET_PARAMS, **dict(SMALL, **{field: value}))
+
+
+def test_evaluate_runs_the_search_and_names_bad_settings(tmp_path, capsys):
+    code = evaluate_main(["--policy", "search", "--search", "samples=2", "--search", "perturb_steps=2", "--search",
+                          "horizon=2", "--targets", "2", "--episodes", "1", "--dynamics", "constant_velocity",
+                          "--out", str(tmp_path / "e")])
+    assert code == 0
+    assert "search" in (tmp_path / "e" / "results.md").read_text()
+    for argv, says in ((["--policy", "search", "--search", "sample=2"], "no field 'sample'"),
+                       (["--policy", "handcrafted", "--search", "samples=2"], "add 'search' to --policy")):
+        with pytest.raises(SystemExit) as e:
+            evaluate_main(argv + ["--out", str(tmp_path / "f")])
+        assert e.value.code == 2 and says in capsys.readouterr().err
