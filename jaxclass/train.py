@@ -30,8 +30,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from jaxclass import files, launch, nets, settings
-from jaxclass.policies import as_stateful, save_policy, teacher_policy
+from jaxclass import closing_table, files, launch, nets, settings
+from jaxclass.policies import as_stateful, load_policy, save_policy, teacher_policy
 from jax.sharding import PartitionSpec as P
 
 from jaxclass.ppo import PRESETS, Phase, PPOConfig, checkpoint, make_trainer
@@ -208,6 +208,10 @@ def make_parser() -> argparse.ArgumentParser:
                     help="set a field of the network's config, e.g. num_heads=8 (repeatable)")
     ap.add_argument("--out", type=Path, help="run folder (default runs/<preset>-<time>)")
     ap.add_argument("--resume", type=Path, help="continue the run in this folder")
+    ap.add_argument("--closing-episodes", default="auto", metavar="N|auto",
+                    help="episodes per count of the closing table (this run against handcrafted and the shipped "
+                         "attention policy at 3, 5, 10 targets, also written to summary.json; jaxclass.closing_table); "
+                         "0: none; auto: 16 for runs of at least 1M env steps, none for shorter ones")
     ap.add_argument("--stop-after", type=int, metavar="UPDATES",
                     help="stop after this many updates (checkpointed; continue with --resume), e.g. to fit a time slot")
     par = ap.add_argument_group("processes (docs/training.md, \"Several processes and hosts\")")
@@ -525,6 +529,10 @@ def main(argv: list[str] | None = None) -> int:
         config = config_from_args(args, ap, check_teacher=False)  # loading a teacher would start JAX
         out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
         resume = False
+    try:
+        episodes = closing_episodes(args.closing_episodes, config)
+    except ValueError as err:
+        ap.error(str(err))
     if args.local_processes > 1:
         try:
             check_shards(config, args.local_processes)
@@ -556,7 +564,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
         ap.error(str(err))
     try:
-        run(config, out, resume, stop_after=args.stop_after)
+        result = run(config, out, resume, stop_after=args.stop_after)
     except checkpoint.ArtifactError as err:  # a checkpoint of another configuration
         print(f"error: {'--resume: ' if resume else ''}{err}", file=sys.stderr)
         return 2
@@ -565,7 +573,38 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
+    if result and not result.get("stopped") and episodes:
+        closing(config, out, episodes)
     return 0
+
+
+def closing_episodes(text: str, config: TrainConfig) -> int:
+    """Episodes per count of the closing table from `--closing-episodes` (see its help)."""
+    if text == "auto":
+        planned = sum(config.updates_in(p) * config.steps_per_update for p in config.phases)
+        return closing_table.EPISODES if planned + config.distill_steps >= 1_000_000 else 0
+    try:
+        n = int(text)
+        if not 0 <= n <= 10_000:
+            raise ValueError
+    except ValueError:
+        raise ValueError(f"--closing-episodes must be auto or an int in [0, 10000], got {text!r}") from None
+    return n
+
+
+def closing(config: TrainConfig, out: Path, episodes: int, log=print) -> dict | None:
+    """Print the closing table of the finished run in `out` and write its summary.json (one-drone
+    networks; a team's run has its own evaluation, `evaluate --drones`)."""
+    if config.network == "attention_team":
+        return None
+    log(f"closing table: {episodes} episodes per count at {', '.join(map(str, closing_table.COUNTS))} targets ...",
+        flush=True)
+    table = closing_table.closing_table(load_policy(out / POLICY), config.env, episodes)
+    log(closing_table.format_table(table, config.env, episodes))
+    closing_table.write_summary(table, out)
+    log(f"run folder {out}: policy {POLICY}, learning curve learning_curve.png, metrics metrics.jsonl, "
+        f"this table {closing_table.SUMMARY_FILE}")
+    return table
 
 
 if __name__ == "__main__":
