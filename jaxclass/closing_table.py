@@ -43,12 +43,13 @@ def _network_pct(trained: TrainedPolicy, key, params: EnvParams, episodes: int, 
                           for i in range(seeds)]))
 
 
-def closing_table(trained: TrainedPolicy, env: EnvParams, episodes: int = EPISODES, counts=COUNTS,
+def closing_table(trained: TrainedPolicy, env: EnvParams, episodes: int = EPISODES, counts=None,
                   seed: int = SEED) -> dict:
-    """{"this_run" | "handcrafted" | "attention": {str(count): % classified at 75 s}} (module docstring)."""
+    """{"this_run" | "handcrafted" | "attention": {str(count): % classified at 75 s}} (module
+    docstring); `counts` default `COUNTS`."""
     shipped = load_shipped(SHIPPED)
     table = {"this_run": {}, "handcrafted": {}, "attention": {}}
-    for n in counts:
+    for n in COUNTS if counts is None else counts:
         params = env.replace(min_targets=n, max_targets=n, randomize_beliefs=False)
         t_index = min(params.max_steps, int(round(TIME_S / params.dt))) - 1
         key = jax.random.fold_in(jax.random.PRNGKey(seed), n)

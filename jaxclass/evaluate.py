@@ -35,6 +35,7 @@ import jax
 import numpy as np
 
 from jaxclass import settings
+from jaxclass.command_line import UsageError, add_episode_arguments, check_drones, drone_model
 from jaxclass.files import ArtifactError
 from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
 from jaxclass.policies.sequential import Sequential
@@ -44,10 +45,6 @@ from jaxclass.sim import EnvParams
 PAPER_DYNAMICS = "constant_velocity,social_forces"  # paper §VI-C/D: the training dynamics and an unseen one
 
 DEFAULT_TARGETS = "1,5,10,15,20,25,30,35,40"
-
-
-class UsageError(ValueError):
-    pass
 
 
 def _stderr(x: np.ndarray) -> float:
@@ -246,16 +243,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--policy", default="random,handcrafted", help="built-in names or run folders, comma-separated")
     ap.add_argument("--targets", default=DEFAULT_TARGETS)
     ap.add_argument("--episodes", type=int, default=50)
-    ap.add_argument("--dynamics", help="comma-separated (default: the trained policy's dynamics; with none recorded, "
-                                       f"{PAPER_DYNAMICS})")
-    ap.add_argument("--drone", choices=("first_order", "mpc"), help="default: the trained policy's drone model")
-    ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE",
-                    help="set an EnvParams field of the evaluation environment, e.g. pose_library= (repeatable)")
-    ap.add_argument("--observation-model", choices=("synthetic", "cnn"),
-                    help="cnn: the CNN reads the camera's crops (paper §VII; ten digit classes unless --env "
-                         "num_classes=...; docs/perception.md); default: the trained policy's")
-    ap.add_argument("--drones", type=int, help="a team of K drones on one team belief, each flown by its own copy of "
-                                               "the policy (default 1; jaxclass.sim.team, docs/team.md)")
+    add_episode_arguments(ap, dynamics_help="comma-separated (default: the trained policy's dynamics; with none "
+                                            f"recorded, {PAPER_DYNAMICS})",
+                          env_help="set an EnvParams field of the evaluation environment, e.g. pose_library= "
+                                   "(repeatable)",
+                          drones_help="a team of K drones on one team belief, each flown by its own copy of the policy "
+                                      "(default 1; jaxclass.sim.team, docs/team.md)")
     ap.add_argument("--assign", choices=("auto", "none", "nearest"), default="auto",
                     help="with --drones: how the copies share targets (auto: nearest-drone split for sequential "
                          "methods, every target for set policies)")
@@ -293,12 +286,11 @@ def main(argv: list[str] | None = None) -> int:
             env, trained_env = command_line_env(named, args.env, args.observation_model, log=print)
         except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
             raise UsageError(str(err))
+        check_drones(args.drones)
         if args.drones is not None:
-            if args.drones < 1:
-                raise UsageError(f"--drones must be >= 1, got {args.drones}")
             env = env.replace(num_drones=args.drones)
         dynamics = [d for d in (args.dynamics or (env.dynamics if trained_env else PAPER_DYNAMICS)).split(",") if d]
-        drone = env.drone_model if args.drone is None else ("quadrotor" if args.drone == "mpc" else "first_order")
+        drone = drone_model(args.drone, env.drone_model)
         for p in named:
             if p.fixed_targets is not None and targets != [p.fixed_targets]:
                 raise UsageError(f"--policy: {p.name} is a flat network that reads exactly {p.fixed_targets} target "

@@ -17,6 +17,7 @@ from pathlib import Path
 import jax
 import numpy as np
 
+from jaxclass.command_line import UsageError, add_episode_arguments, check_drones, drone_model
 from jaxclass.files import ArtifactError
 from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
 from jaxclass.policies.sequential import as_stateful
@@ -26,8 +27,7 @@ from jaxclass.sim.team import drone_view, team_reset, team_step_no_reset
 from jaxclass.top_down import draw_top_down
 
 
-class UsageError(ValueError):
-    pass
+OUT_SUFFIXES = (".gif", ".mp4")
 
 
 def episode_states(policy, params: EnvParams, seed: int) -> list:
@@ -108,7 +108,7 @@ def animate(states: list, params: EnvParams, out: Path, fps: int = 8, stride: in
         draw = lambda i: draw_top_down(ax, states[i], params)
 
     anim = FuncAnimation(fig, draw, frames=len(states))
-    if out.suffix == ".mp4":
+    if out.suffix.lower() == ".mp4":
         if shutil.which("ffmpeg") is None:
             raise UsageError("--out .mp4 needs ffmpeg; use a .gif name")
         anim.save(out, writer=FFMpegWriter(fps=fps), dpi=dpi)
@@ -122,15 +122,10 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m jaxclass.render", description=__doc__.split("\n\n")[0])
     ap.add_argument("--policy", default="handcrafted", help="a built-in or shipped name, or a run folder")
     ap.add_argument("--targets", type=int, default=10)
-    ap.add_argument("--dynamics", help="default: the trained policy's (constant_velocity with none recorded)")
-    ap.add_argument("--drone", choices=("first_order", "mpc"), help="default: the trained policy's drone model")
-    ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE",
-                    help="set an EnvParams field of the episode's environment (repeatable)")
-    ap.add_argument("--observation-model", choices=("synthetic", "cnn"),
-                    help="cnn: the CNN reads the camera's crops (10 digit classes unless --env num_classes=...), "
-                         "drawn beside the map; default: the trained policy's")
-    ap.add_argument("--drones", type=int, help="a team of K drones, each flown by its own copy of a one-drone policy "
-                                               "(or a team policy), every field of view in its drone's colour")
+    add_episode_arguments(ap, dynamics_help="default: the trained policy's (constant_velocity with none recorded)",
+                          env_help="set an EnvParams field of the episode's environment (repeatable)",
+                          drones_help="a team of K drones, each flown by its own copy of a one-drone policy (or a "
+                                      "team policy), every field of view in its drone's colour")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--max-steps", type=int, default=400)
     ap.add_argument("--out", type=Path, default=Path("episode.gif"))
@@ -139,6 +134,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dpi", type=int, default=100)
     args = ap.parse_args(argv)
     try:
+        if args.out.suffix.lower() not in OUT_SUFFIXES:
+            raise UsageError(f"--out must name a {' or '.join(OUT_SUFFIXES)} file, got {str(args.out)!r}")
+        if args.out.suffix.lower() == ".mp4" and shutil.which("ffmpeg") is None:
+            raise UsageError("--out .mp4 needs ffmpeg; use a .gif name")
         for name, lo, hi in (("stride", 1, 1000), ("fps", 1, 120), ("dpi", 20, 600)):
             if not lo <= getattr(args, name) <= hi:
                 raise UsageError(f"--{name} must be in [{lo}, {hi}], got {getattr(args, name)}")
@@ -152,7 +151,8 @@ def main(argv: list[str] | None = None) -> int:
             if args.dynamics is not None:
                 changes["dynamics"] = args.dynamics
             if args.drone is not None:
-                changes["drone_model"] = "quadrotor" if args.drone == "mpc" else "first_order"
+                changes["drone_model"] = drone_model(args.drone, params.drone_model)
+            check_drones(args.drones)
             if args.drones is not None:
                 changes["num_drones"] = args.drones
             params = params.replace(**changes)

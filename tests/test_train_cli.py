@@ -42,6 +42,32 @@ def test_run_folder_and_exact_resume(tmp_path):
     rows_cut = [json.loads(x) for x in (cut / "metrics.jsonl").read_text().splitlines()]
     assert [r["update"] for r in rows_cut] == [1, 2, 3, 4]
     np.testing.assert_allclose([r["loss"] for r in rows_cut], [r["loss"] for r in rows], rtol=1e-5)
+    _closing_table_of(full)
+
+
+def _closing_table_of(run, monkeypatch=None):
+    """The closing table of a finished run (at 2 targets, 2 episodes, to stay small): every method
+    at the count, shares of 4 targets, the same table in summary.json."""
+    from jaxclass import closing_table
+
+    counts, closing_table.COUNTS = closing_table.COUNTS, (2,)
+    try:
+        lines = []
+        table = train.closing(train.as_train_config(TINY), run, 2, log=lambda *a, **k: lines.append(a[0]))
+    finally:
+        closing_table.COUNTS = counts
+    assert set(table) == {"this_run", "handcrafted", "attention"} and all(set(v) == {"2"} for v in table.values())
+    assert all(100 * v["2"] % 25 < 1e-6 and 0 <= v["2"] <= 100 for v in table.values())  # of 2 x 2 targets
+    assert json.loads((run / "summary.json").read_text()) == table
+    assert any("attention (shipped)" in line for line in lines) and any("learning_curve.png" in line for line in lines)
+
+
+def test_closing_episodes_flag():
+    long_run = train.as_train_config(TINY.replace(phases=(Phase(2_000_000, 1, 2),)))
+    assert train.closing_episodes("auto", long_run) == 16 and train.closing_episodes("auto", TINY) == 0
+    assert train.closing_episodes("3", TINY) == 3
+    with pytest.raises(ValueError, match="--closing-episodes must be auto or an int"):
+        train.closing_episodes("-1", TINY)
 
 
 def test_non_finite_loss_stops_and_keeps_last_good_checkpoint(tmp_path, monkeypatch):
