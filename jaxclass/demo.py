@@ -2,7 +2,7 @@
 
     python -m jaxclass.demo [--episodes 256] [--targets 12] [--seed 0]
 
-Until a trained policy exists (`python -m jaxclass.train`), this is the main job the README runs.
+The quickest look at the simulator (no training); the README's main job is `python -m jaxclass.train`.
 """
 
 from __future__ import annotations

@@ -1,5 +1,9 @@
-"""Policies that are not learned networks: `policy(key, obs, state, params) -> action`, or with
-memory (`Sequential`: `init` + `(key, obs, state, params, carry) -> (action, carry)`)."""
+"""Policies: `policy(key, obs, state, params) -> action`, or with memory (`init` +
+`(key, obs, state, params, carry) -> (action, carry)`: `Sequential`, `Planner`,
+`jaxclass.policies.search.Search`). The rules (handcrafted, random), the simulator-using references
+(planner, search) and trained networks as policies (`network_policies`, with `save_policy` /
+`load_policy` for a run folder's policy file); `jaxclass.policies.by_name` resolves the command
+lines' names."""
 
 from jaxclass.policies.handcrafted import fly_to_viewpoint, handcrafted, make_handcrafted, random_policy
 from jaxclass.policies.planner import Planner, planner
