@@ -91,6 +91,7 @@ def _over_devices(num_devices: int, state_cls, fns: dict) -> dict:
 @functools.lru_cache(maxsize=4)
 def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
     net_init, apply = nets.make(config.network, config.network_config)
+    net_init = warm_started(net_init, config.network_config)  # expert iteration: DAgger from a shipped policy
     env_params = env_params_for(config, distill_phase(config))
     teacher_init, teacher_act = as_stateful(teacher_policy(config.teacher))
     d = make_distiller(config, env_params, reset, env_step_batch, apply, net_init, env_params.obs_dim,

@@ -56,10 +56,6 @@ class TrainConfig(PPOConfig):
         if team and self.distill_steps:
             raise ValueError("TrainConfig: distillation is for one drone; start a team from the shipped attention "
                              "policy with --net init_from=attention (and distill_steps 0)")
-        if getattr(self.network_config, "init_from", "") and self.distill_steps:
-            raise ValueError(f"TrainConfig: a warm start (--net init_from={self.network_config.init_from}) is "
-                             f"fine-tuned by PPO; distillation would replace it: set distill_steps 0, got "
-                             f"{self.distill_steps}")
         # the saved environment is that of the first phase (target counts and belief randomisation)
         object.__setattr__(self, "env", self.env_for(self.phases[0]))
 

@@ -91,3 +91,23 @@ def test_evaluate_runs_the_search_and_names_bad_settings(tmp_path, capsys):
         with pytest.raises(SystemExit) as e:
             evaluate_main(argv + ["--out", str(tmp_path / "f")])
         assert e.value.code == 2 and says in capsys.readouterr().err
+
+
+def test_expert_iteration_pieces_the_search_teacher_and_the_warm_start():
+    """`--teacher search`: the search around the shipped attention policy's first seed; `--net
+    init_from=attention` starts the attention network (for PPO and for DAgger) as that policy."""
+    from jaxclass.policies.networks import load_shipped, teacher_policy
+    from jaxclass.train import warm_started
+
+    shipped = load_shipped("attention")
+    teacher = teacher_policy("search")
+    assert isinstance(teacher, Search)
+    for a, b in zip(jax.tree_util.tree_leaves(teacher.net_params), jax.tree_util.tree_leaves(shipped.params)):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b)[0])
+    config = NET_CONFIG.__class__(init_from="attention", init_seed=1)
+    init, _ = nets.make(NET, config)
+    started = warm_started(init, config)(jax.random.PRNGKey(0), PARAMS.obs_dim)
+    for a, b in zip(jax.tree_util.tree_leaves(started), jax.tree_util.tree_leaves(shipped.params)):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b)[1])
+    with pytest.raises(ValueError, match="init_seed"):
+        NET_CONFIG.__class__(init_from="attention", init_seed=-1)

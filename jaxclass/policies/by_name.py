@@ -8,9 +8,7 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
-import jax
-
-from jaxclass import nets, pretrained, settings
+from jaxclass import pretrained, settings
 from jaxclass.files import ArtifactError
 from jaxclass.policies.handcrafted import handcrafted, random_policy
 from jaxclass.policies.networks import load_policy, load_shipped, teacher_policy
@@ -23,7 +21,6 @@ POLICY_FILE = "policy.npz"  # in a run folder of python -m jaxclass.train
 BUILTIN = {"random": random_policy, "handcrafted": handcrafted, "planner": planner}
 NEAREST = "single_target_nearest"  # the shipped single-target network without the sequential memory
 SEARCH = "search"  # jaxclass.policies.search.Search around the shipped attention policy, one per training seed
-SEARCH_PRIOR = "attention"
 
 
 class PolicySpecError(ValueError):
@@ -44,22 +41,19 @@ class NamedPolicy:
 
 def search_policies(search_texts: list[str] = ()) -> NamedPolicy:
     """`search`: the search (`jaxclass.policies.search`) around each training seed of the shipped
-    attention policy, its settings from `--search FIELD=VALUE` assignments (a ValueError names the
-    flag and the field)."""
-    from jaxclass.policies.search import Search
+    attention policy, its settings from `--search FIELD=VALUE` assignments (a PolicySpecError
+    names the flag and the field)."""
+    from jaxclass.policies.search import PRIOR, around_shipped
 
-    trained = load_shipped(SEARCH_PRIOR)
-    _, apply = nets.make(trained.network, trained.network_config)
-    seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
-    first = Search(apply, jax.tree_util.tree_map(lambda x: x[0], trained.params))
+    policies = around_shipped(PRIOR)
     try:
+        first = policies[0]
         for text in search_texts:
             first = settings.assign(first, text, "--search")
     except ValueError as err:
         raise PolicySpecError(str(err)) from None
-    policies = [dataclasses.replace(first, net_params=jax.tree_util.tree_map(lambda x, i=i: x[i], trained.params))
-                for i in range(seeds)]
-    return NamedPolicy(SEARCH, policies, trained.env)
+    changes = {f.name: getattr(first, f.name) for f in dataclasses.fields(first) if f.name not in ("apply", "net_params")}
+    return NamedPolicy(SEARCH, [dataclasses.replace(p, **changes) for p in policies], load_shipped(PRIOR).env)
 
 
 def resolve_policies(spec: str, search_texts: list[str] = ()) -> list[NamedPolicy]:

@@ -80,8 +80,12 @@ def teacher_policy(name: str):
     policy (99.2 / 87.4 / 52.0% classified at 5 / 10 / 20 targets against 97.6 / 81.4 / 48.5%)."""
     if name == "handcrafted":
         return handcrafted
+    if name == "search":  # expert iteration: the search around the shipped attention policy (its first seed)
+        from jaxclass.policies.search import around_shipped
+
+        return around_shipped()[0]
     if name not in pretrained.available():
-        raise ValueError(f"PPOConfig.teacher must be 'handcrafted' or a shipped policy "
+        raise ValueError(f"PPOConfig.teacher must be 'handcrafted', 'search' or a shipped policy "
                          f"({', '.join(pretrained.available())}), got {name!r}")
     trained = load_shipped(name)
     _, apply = nets.make(trained.network, trained.network_config)

@@ -25,8 +25,11 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
+from jaxclass import nets
 from jaxclass.sim import draw_noise, observe, transition
 from jaxclass.validate import check_float, check_int
+
+PRIOR = "attention"  # the shipped policy the search samples around by default
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -111,3 +114,14 @@ class Search:
                                       lambda: (current, flown))
         action = self._act(obs, current[flown])
         return action, (current, flown + 1)
+
+
+def around_shipped(name: str = PRIOR, **settings) -> list[Search]:
+    """One `Search` per training seed of the shipped policy `name`, with `settings`."""
+    from jaxclass.policies.networks import load_shipped
+
+    trained = load_shipped(name)
+    _, apply = nets.make(trained.network, trained.network_config)
+    seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
+    return [Search(apply, jax.tree_util.tree_map(lambda x, i=i: x[i], trained.params), **settings)
+            for i in range(seeds)]
