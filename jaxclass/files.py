@@ -23,6 +23,7 @@ import numpy as np
 
 META = "__meta__"
 FORMAT = 2
+POLICY_FILE = "policy.npz"  # the final policy in a run folder of python -m jaxclass.train
 
 
 class ArtifactError(ValueError):

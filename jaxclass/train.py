@@ -45,7 +45,7 @@ from jaxclass.sim.classifier import check_observation_files
 from jaxclass.train_config import TrainConfig, as_train_config, assign_env, assign_net
 
 CHECKPOINT = "checkpoint.npz"
-POLICY = "policy.npz"
+POLICY = files.POLICY_FILE  # the final policy in the run folder
 
 
 class NonFiniteLoss(RuntimeError):

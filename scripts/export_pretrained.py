@@ -35,11 +35,11 @@ def main(argv=None) -> int:
     saved, configs, curves = [], [], []
     for run in args.run:
         try:
-            trained = load_policy(run / "policy.npz")
+            trained = load_policy(run / files.POLICY_FILE)
             network, params = trained.network, trained.params
         except ArtifactError as err:
             ap.error(f"{run}: {err} (has the run finished?)")
-        saved.append({"network": network, "params": params, "obs_dim": files.read_meta(run / "policy.npz")["obs_dim"]})
+        saved.append({"network": network, "params": params, "obs_dim": files.read_meta(run / files.POLICY_FILE)["obs_dim"]})
         configs.append(json.loads((run / "config.json").read_text()))
         curves.append([json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()])
     # a run's seed, and which seed of a warm start it began from (attention_team's init_seed), may differ

@@ -43,7 +43,7 @@ def test_split_minibatch_gradient_equals_the_whole_minibatch():
         np.testing.assert_allclose(np.asarray(c)[0], np.asarray(a), rtol=1e-4, atol=1e-6)
 
 
-TINY = ["--network", "single_target", "--phases", "128:1:2", "--num-envs", "4", "--rollout-steps", "8",
+TINY = ["--distill-steps", "0", "--network", "single_target", "--phases", "128:1:2", "--num-envs", "4", "--rollout-steps", "8",
         "--minibatch-size", "8", "--num-epochs", "1", "--updates-per-chunk", "2"]
 
 

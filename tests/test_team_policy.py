@@ -97,7 +97,7 @@ def test_team_assignment_and_the_drones_flag(tmp_path):
         main(["--policy", "random", "--targets", "3", "--drones", "0", "--out", str(tmp_path)])
 
 
-TINY = ["--phases", "512:2:3", "--num-envs", "8", "--rollout-steps", "32", "--minibatch-size", "128",
+TINY = ["--distill-steps", "0", "--phases", "512:2:3", "--num-envs", "8", "--rollout-steps", "32", "--minibatch-size", "128",
         "--num-epochs", "1", "--updates-per-chunk", "1", "--cpu-devices", "1"]
 
 

@@ -13,7 +13,7 @@ from jaxclass.policies import load_policy
 from jaxclass.sim import EnvParams
 from scripts.build_pose_library import build_library
 
-TINY = ["--phases", "1024:1:2", "--num-envs", "16", "--rollout-steps", "32", "--minibatch-size", "256",
+TINY = ["--distill-steps", "0", "--phases", "1024:1:2", "--num-envs", "16", "--rollout-steps", "32", "--minibatch-size", "256",
         "--num-epochs", "1", "--updates-per-chunk", "1", "--cpu-devices", "1"]
 
 

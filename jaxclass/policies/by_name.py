@@ -9,7 +9,7 @@ import dataclasses
 from pathlib import Path
 
 from jaxclass import pretrained, settings
-from jaxclass.files import ArtifactError
+from jaxclass.files import POLICY_FILE, ArtifactError
 from jaxclass.policies.handcrafted import handcrafted, random_policy
 from jaxclass.policies.networks import load_policy, load_shipped, teacher_policy
 from jaxclass.policies.planner import planner
@@ -17,7 +17,6 @@ from jaxclass.perception.reading import with_observation_model
 from jaxclass.sim import EnvParams
 from jaxclass.sim.classifier import check_observation_files
 
-POLICY_FILE = "policy.npz"  # in a run folder of python -m jaxclass.train
 BUILTIN = {"random": random_policy, "handcrafted": handcrafted, "planner": planner}
 NEAREST = "single_target_nearest"  # the shipped single-target network without the sequential memory
 SEARCH = "search"  # jaxclass.policies.search.Search around the shipped attention policy, one per training seed
