@@ -112,12 +112,16 @@ def warm_started(net_init, network_config):
         return net_init
     from jaxclass.policies.networks import load_shipped
 
-    trained = load_shipped(name)
+    if Path(name).is_dir():  # a run folder of python -m jaxclass.train: its final policy
+        trained, what = load_policy(Path(name) / POLICY), f"run folder {name}"
+    else:
+        trained, what = load_shipped(name), repr(name)
     if trained.network != "attention":
-        raise ValueError(f"network_config.init_from must name a shipped attention policy, {name!r} is {trained.network!r}")
+        raise ValueError(f"network_config.init_from must name an attention policy (shipped or a run folder), {what} "
+                         f"is {trained.network!r}")
     seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
     if network_config.init_seed >= seeds:
-        raise ValueError(f"network_config.init_seed must be in [0, {seeds - 1}] for {name!r}, got {network_config.init_seed}")
+        raise ValueError(f"network_config.init_seed must be in [0, {seeds - 1}] for {what}, got {network_config.init_seed}")
     base = jax.tree_util.tree_map(lambda x: jnp.asarray(x[network_config.init_seed]), trained.params)
 
     def init(key, obs_dim):

@@ -1,0 +1,42 @@
+"""Training on your own environment settings: a smaller arena with social-force walkers.
+
+    python examples/custom_env_training.py [--steps 200000] [--out runs/custom]
+
+`jaxclass.train.run(config, out)` is the program behind `python -m jaxclass.train`: the same run
+folder (config.json, metrics.jsonl, checkpoints, policy.npz, learning curve), resumable with
+`python -m jaxclass.train --resume OUT`. The settings are frozen dataclasses: `EnvParams` for the
+simulator, `PPOConfig` for the learner, `TrainConfig` for both; the command line's
+`--env arena_size=30 --env dynamics=social_forces` sets the same fields.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from jaxclass import train
+from jaxclass.ppo import PRESETS, Phase
+from jaxclass.sim import EnvParams
+from jaxclass.train_config import TrainConfig
+
+
+def config_for(steps: int) -> TrainConfig:
+    env = EnvParams(arena_size=30.0, dynamics="social_forces", target_speed_mean=0.8)
+    ppo = PRESETS["default"].replace(phases=(Phase(steps, 1, 3),), teacher="", distill_steps=0)
+    return TrainConfig.from_ppo(ppo, env=env)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=200_000)
+    ap.add_argument("--out", type=Path, default=Path("runs/custom"))
+    args = ap.parse_args(argv)
+    summary = train.run(config_for(args.steps), args.out)
+    print(f"run folder {args.out}; classified share {summary['first']['classified_fraction']} -> "
+          f"{summary['last']['classified_fraction']}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
