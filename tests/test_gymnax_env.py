@@ -11,7 +11,7 @@ gymnax = pytest.importorskip("gymnax")
 from gymnax.wrappers.purerl import FlattenObservationWrapper, LogWrapper  # noqa: E402
 
 from jaxclass.sim import EnvParams, reset, step  # noqa: E402
-from jaxclass.wrappers.gymnax_env import GymnaxEnv  # noqa: E402
+from jaxclass.wrappers import GymnaxEnv  # noqa: E402
 
 PARAMS = EnvParams(max_targets=3, min_targets=1, max_steps=12)  # short episodes: resets happen in 40 steps
 

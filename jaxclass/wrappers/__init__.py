@@ -1,4 +1,6 @@
-"""Gymnasium bridge (optional extra: `pip install 'jaxclass[gym]'`)."""
+"""Bridges to other RL interfaces: Gymnasium (`pip install 'jaxclass[gym]'`: `GymEnv`,
+`GymVectorEnv`), gymnax (`[gymnax]`: `GymnaxEnv`, pure JAX) and PettingZoo for a team of drones
+(`[marl]`: `jaxclass.wrappers.pettingzoo_env.TeamParallelEnv`)."""
 
 try:
     import gymnasium  # noqa: F401
@@ -8,4 +10,12 @@ except ImportError as err:  # pragma: no cover
 from jaxclass.wrappers.gym_env import GymEnv
 from jaxclass.wrappers.gym_vector_env import GymVectorEnv
 
-__all__ = ["GymEnv", "GymVectorEnv"]
+__all__ = ["GymEnv", "GymVectorEnv", "GymnaxEnv"]
+
+
+def __getattr__(name):  # gymnax (and the flax it brings) is imported only when asked for
+    if name == "GymnaxEnv":
+        from jaxclass.wrappers.gymnax_env import GymnaxEnv
+
+        return GymnaxEnv
+    raise AttributeError(f"module 'jaxclass.wrappers' has no attribute {name!r}")
