@@ -1,7 +1,9 @@
-"""Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|paper] [flags]`.
+"""Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|distill|ppo|paper] [flags]`.
 
-With no arguments it runs the embedded `default` preset (a few minutes on a 2-core CPU, 1-3
-targets). Every `PPOConfig` field has a flag (`--num-envs 128`, `--phases 1000000:1:12,...`),
+With no arguments it runs the embedded `default` preset: 1M steps of distillation from the
+shipped single-target network, then 0.5M of PPO, on 1-10 targets (about 4 minutes on a 2-core
+CPU), and closes with a table of this run against the handcrafted rule and the shipped attention
+policy (`jaxclass.closing_table`). Every `PPOConfig` field has a flag (`--num-envs 128`, `--phases 1000000:1:12,...`),
 every `EnvParams` field is set with `--env FIELD=VALUE` (`--env dynamics=social_forces`,
 `--env pose_library=lib.npz`, nested `--env social.v0=3`) and every network-config field with
 `--net FIELD=VALUE` (`--net num_heads=8`); `--config run.json` loads a config (preset < config
@@ -10,7 +12,8 @@ its last checkpoint left it. The whole config (`jaxclass.train_config.TrainConfi
 
 The run folder holds config.json, metrics.jsonl (one line per update), checkpoint.npz (written
 atomically after every chunk of updates and on Ctrl-C), policy.npz (final parameters; both are
-data-only files, `jaxclass.files`) and learning_curve.png.
+data-only files, `jaxclass.files`), learning_curve.png and, for runs of 1M steps or more,
+summary.json (the closing table).
 """
 
 from __future__ import annotations
