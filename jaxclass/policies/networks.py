@@ -42,7 +42,7 @@ def network_policies(network: str, stacked_params, network_config=None) -> list:
         return [Sequential(network_on_target(apply, p), "single_target") for p in per_seed]
     if network == "attention_team":
         return [TeamNetworkPolicy(apply, p) for p in per_seed]
-    return [_network_policy(apply, p) for p in per_seed]
+    return [NetworkPolicy(network, network_config, apply, p) for p in per_seed]
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -61,11 +61,22 @@ class TeamNetworkPolicy:
         return jnp.clip(mean, -1.0, 1.0).reshape(-1, 3)
 
 
-def _network_policy(apply, params):
-    def policy(key, obs, state, env_params):
-        return mean_action(apply, params, obs.features, obs.mask)
+@dataclasses.dataclass(frozen=True, eq=False)
+class NetworkPolicy:
+    """A set network (attention, DeepSets, LSTM) as a policy: `(key, obs, state, params) -> action`,
+    the mean of its Gaussian, with the network it is (name and config) beside its parameters.
+    Hashed by identity (a static jit argument: `jaxclass.evaluate` compiles each training seed with
+    its parameters as constants, so its tables reproduce exactly; `jaxclass.rollout.
+    run_network_episodes` traces them instead, one compilation for many, equal up to float
+    rounding)."""
 
-    return policy
+    network: str
+    network_config: object
+    apply: object
+    params: dict
+
+    def __call__(self, key, obs, state, env_params):
+        return mean_action(self.apply, self.params, obs.features, obs.mask)
 
 
 def teacher_policy(name: str):
@@ -89,7 +100,8 @@ def teacher_policy(name: str):
                          f"({', '.join(pretrained.available())}), got {name!r}")
     trained = load_shipped(name)
     _, apply = nets.make(trained.network, trained.network_config)
-    return _network_policy(apply, jax.tree_util.tree_map(lambda x: jnp.asarray(x[0]), trained.params))
+    return NetworkPolicy(trained.network, trained.network_config, apply,
+                         jax.tree_util.tree_map(lambda x: jnp.asarray(x[0]), trained.params))
 
 
 def save_policy(path, network: str, obs_dim: int, stacked_params, network_config=None, env: EnvParams | None = None) -> None:
