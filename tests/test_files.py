@@ -13,6 +13,7 @@ import pytest
 
 from jaxclass import files, nets
 from jaxclass.policies import load_policy, save_policy
+from jaxclass.features import NUM_FEATURES
 
 
 class _RunsCode:
@@ -27,7 +28,7 @@ class _RunsCode:
 
 def _params(seeds=2):
     init, _ = nets.make("deepsets")
-    return jax.tree_util.tree_map(lambda x: jnp.stack([x + i for i in range(seeds)]), init(jax.random.PRNGKey(0), 9))
+    return jax.tree_util.tree_map(lambda x: jnp.stack([x + i for i in range(seeds)]), init(jax.random.PRNGKey(0), NUM_FEATURES))
 
 
 def test_tree_round_trip_and_no_temp_file_left(tmp_path):
@@ -60,12 +61,12 @@ def test_mismatched_and_broken_files_give_one_line(tmp_path):
 
 def test_policy_round_trip_and_shape_check(tmp_path):
     params = _params()
-    save_policy(tmp_path / "policy.npz", "deepsets", 9, params)
+    save_policy(tmp_path / "policy.npz", "deepsets", NUM_FEATURES, params)
     trained = load_policy(tmp_path / "policy.npz")
     network, loaded = trained.network, trained.params
     assert network == "deepsets"
     jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
-    save_policy(tmp_path / "other.npz", "lstm", 9, params)
+    save_policy(tmp_path / "other.npz", "lstm", NUM_FEATURES, params)
     with pytest.raises(files.ArtifactError, match="does not match|has shape"):
         load_policy(tmp_path / "other.npz")
 
@@ -86,7 +87,7 @@ def test_crafted_pickle_is_refused_and_never_run(tmp_path):
 def test_truncated_policy_and_checkpoint_exit_2(tmp_path):
     run = tmp_path / "run"
     run.mkdir()
-    save_policy(run / "policy.npz", "deepsets", 9, _params())
+    save_policy(run / "policy.npz", "deepsets", NUM_FEATURES, _params())
     (run / "policy.npz").write_bytes((run / "policy.npz").read_bytes()[:200])
     p = subprocess.run([sys.executable, "-m", "jaxclass.evaluate", "--policy", str(run), "--targets", "1",
                         "--episodes", "1"], capture_output=True, text=True, timeout=120)

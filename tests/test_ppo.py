@@ -9,6 +9,7 @@ import pytest
 import toy_env
 from jaxclass import nets
 from jaxclass.ppo import Batch, Phase, PPOConfig, gae, make_optimizer, make_trainer, ppo_loss, update_kl_coef
+from jaxclass.features import NUM_FEATURES
 
 
 def _gae_python(r, v, nv, term, trunc, gamma, lam):
@@ -56,7 +57,7 @@ def test_loss_terms_by_hand():
     def apply(p, features, mask):
         return p["mean"], p["log_std"], p["value"] + features[0, 0]
 
-    feats = rng.normal(size=(B, 1, 9)).astype(np.float32)
+    feats = rng.normal(size=(B, 1, NUM_FEATURES)).astype(np.float32)
     action = rng.normal(size=(B, 3)).astype(np.float32)
     old_mean = rng.normal(size=(B, 3)).astype(np.float32) * 0.3
     old_ls = np.full((B, 3), -0.2, np.float32)
@@ -86,7 +87,7 @@ def test_loss_terms_by_hand():
 
 def _train(env_reset, env_step, config, chunks, env_params=None, net="single_target"):
     init, apply = nets.make(net)
-    tr = make_trainer(config, env_params, env_reset, apply, init, 9, step=env_step)
+    tr = make_trainer(config, env_params, env_reset, apply, init, NUM_FEATURES, step=env_step)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))
     chunk = jax.jit(tr.update_chunk)
     out = []

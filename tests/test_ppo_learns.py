@@ -13,6 +13,7 @@ from jaxclass.policies import random_policy
 from jaxclass.ppo import PPOConfig, make_trainer
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams, reset, step_batch
+from jaxclass.features import NUM_FEATURES
 from conftest import OPTIMISED
 
 
@@ -20,7 +21,7 @@ from conftest import OPTIMISED
 def test_attention_policy_beats_random_after_a_short_run():
     config = PPOConfig(num_envs=64, rollout_steps=64, num_epochs=4, updates_per_chunk=25)
     init, apply = nets.make("attention")
-    tr = make_trainer(config, EnvParams(min_targets=1, max_targets=1, randomize_beliefs=True), reset, apply, init, 9,
+    tr = make_trainer(config, EnvParams(min_targets=1, max_targets=1, randomize_beliefs=True), reset, apply, init, NUM_FEATURES,
                       step_batch=step_batch)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))
     chunk = jax.jit(tr.update_chunk, compiler_options=OPTIMISED)  # runs ~40 s: XLA's full optimisation

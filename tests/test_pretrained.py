@@ -10,6 +10,7 @@ from jaxclass import nets, pretrained
 from jaxclass.policies.by_name import resolve_policies
 from jaxclass.rollout import run_episodes, run_team_episodes
 from jaxclass.sim import EnvParams
+from jaxclass.features import NUM_FEATURES
 
 # % of targets classified by the end (100 s) of the fixed episodes below, a little under what each
 # shipped policy reaches today (docs/results.md); a change that breaks a policy or the simulator
@@ -24,8 +25,8 @@ EPISODES = EnvParams(min_targets=5, max_targets=5)
 
 def test_save_load_round_trip(tmp_path):
     init, apply = nets.make("deepsets")
-    params = jax.tree_util.tree_map(lambda x: np.stack([x, x + 1]), init(jax.random.PRNGKey(0), 9))
-    pretrained.save("x", "deepsets", params, {"obs_dim": 9, "note": "test"}, tmp_path)
+    params = jax.tree_util.tree_map(lambda x: np.stack([x, x + 1]), init(jax.random.PRNGKey(0), NUM_FEATURES))
+    pretrained.save("x", "deepsets", params, {"obs_dim": NUM_FEATURES, "note": "test"}, tmp_path)
     network, loaded, meta = pretrained.load("x", tmp_path)
     assert network == "deepsets" and meta["note"] == "test"
     jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
@@ -34,7 +35,7 @@ def test_save_load_round_trip(tmp_path):
 
 def test_load_refuses_parameters_of_another_shape(tmp_path):
     init, _ = nets.make("deepsets")
-    params = jax.tree_util.tree_map(lambda x: x[None], init(jax.random.PRNGKey(0), 9))
+    params = jax.tree_util.tree_map(lambda x: x[None], init(jax.random.PRNGKey(0), NUM_FEATURES))
     pretrained.save("x", "deepsets", params, {"obs_dim": 9}, tmp_path)
     meta = json.loads((tmp_path / "x.json").read_text())
     (tmp_path / "x.json").write_text(json.dumps(dict(meta, obs_dim=7)))
