@@ -42,12 +42,17 @@ def main(argv=None) -> int:
         saved.append({"network": network, "params": params, "obs_dim": files.read_meta(run / files.POLICY_FILE)["obs_dim"]})
         configs.append(json.loads((run / "config.json").read_text()))
         curves.append([json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()])
-    # a run's seed, and which seed of a warm start it began from (attention_team's init_seed), may differ
-    strip = lambda c: {k: ({f: x for f, x in v.items() if f != "init_seed"} if k == "network_config" and
+    # a run's seed, and which warm start it began from (init_from: a shipped policy or a run folder,
+    # init_seed: which of its seeds), may differ
+    warm = ("init_seed", "init_from")
+    strip = lambda c: {k: ({f: x for f, x in v.items() if f not in warm} if k == "network_config" and
                            isinstance(v, dict) else v) for k, v in c.items() if k not in ("seed", "num_seeds")}
     if any(strip(c) != strip(configs[0]) for c in configs) or len({s["network"] for s in saved}) != 1:
         ap.error("the runs differ in more than their seed: not one policy")
     config = dict(configs[0], num_seeds=sum(c["num_seeds"] for c in configs))  # seed: the first run's
+    starts = [{f: (c.get("network_config") or {}).get(f) for f in warm} for c in configs]
+    if any(Path(str(s["init_from"] or "")).is_dir() for s in starts):  # a run folder on this machine: not a
+        config["network_config"] = dict(config["network_config"], init_from="", init_seed=0)  # name a user has
     if args.pose_library is not None:
         from jaxclass.sim.pose_library import load_library
 
@@ -72,7 +77,7 @@ def main(argv=None) -> int:
     params = jax.tree_util.tree_map(lambda *xs: np.concatenate([np.asarray(x) for x in xs]), *[s["params"] for s in saved])
     meta = {"obs_dim": saved[0]["obs_dim"], "config": config, "env_steps": rows[-1]["total_env_steps"],
             "updates": len(rows), "run_seeds": [c["seed"] for c in configs],
-            "run_init_seeds": [(c.get("network_config") or {}).get("init_seed") for c in configs],
+            "run_init_seeds": [s["init_seed"] for s in starts], "run_init_from": [s["init_from"] for s in starts],
             "train_wall_s": round(max(walls), 1),
             "train_wall_s_per_run": [round(w, 1) for w in walls],
             "machine": describe(), "platform": platform.platform(), "command": args.command, "note": args.note,
