@@ -21,8 +21,9 @@ def main(argv=None) -> int:
     ap.add_argument("--targets", default="5,10")
     ap.add_argument("--episodes", default="16")
     ap.add_argument("--out", default="eval-run")
+    ap.add_argument("--against", default="attention,handcrafted", help="the policies to compare with, comma-separated")
     args = ap.parse_args(argv)
-    return evaluate(["--policy", f"{args.run},attention,handcrafted", "--targets", args.targets, "--episodes",
+    return evaluate(["--policy", f"{args.run},{args.against}", "--targets", args.targets, "--episodes",
                      args.episodes, "--dynamics", "constant_velocity", "--out", args.out])
 
 

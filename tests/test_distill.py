@@ -110,7 +110,7 @@ def test_cli_distills_then_trains_and_resumes_exactly(tmp_path):
 def test_teacher_must_be_named():
     with pytest.raises(ValueError, match="PPOConfig.teacher must name a policy"):
         PPOConfig(distill_steps=100)
-    with pytest.raises(ValueError, match="PPOConfig.teacher must be 'handcrafted' or a shipped policy"):
+    with pytest.raises(ValueError, match="PPOConfig.teacher must be 'handcrafted', 'search' or a shipped policy"):
         train.build_distill(PPOConfig(teacher="nobody", distill_steps=100, phases=(Phase(100, 1, 2),)))
 
 
@@ -119,4 +119,4 @@ def test_cli_unknown_teacher_exits_2():
     import sys
     p = subprocess.run([sys.executable, "-m", "jaxclass.train", "--teacher", "nobody", "--distill-steps", "100"],
                        capture_output=True, text=True, timeout=120)
-    assert p.returncode == 2 and "PPOConfig.teacher must be 'handcrafted' or a shipped policy" in p.stderr
+    assert p.returncode == 2 and "PPOConfig.teacher must be 'handcrafted', 'search' or a shipped policy" in p.stderr

@@ -52,11 +52,14 @@ def test_custom_env_training_and_evaluating_the_run(tmp_path):
     train_ex, eval_ex = _load("custom_env_training"), _load("evaluate_run")
     config = train_ex.config_for(4096)
     assert config.env.arena_size == 30.0 and config.env.dynamics == "social_forces"
-    small = config.replace(num_envs=16, rollout_steps=32, minibatch_size=256, num_epochs=1, updates_per_chunk=1)
-    from jaxclass import train
+    from jaxclass import nets, train
+
+    small = config.replace(num_envs=16, rollout_steps=32, minibatch_size=256, num_epochs=1, updates_per_chunk=1,
+                           network="deepsets", network_config=nets.default_config("deepsets"))  # a small compile
 
     train.run(small, tmp_path / "run", log=lambda *a, **k: None)
     assert (tmp_path / "run" / "policy.npz").exists()
-    assert eval_ex.main([str(tmp_path / "run"), "--targets", "2", "--episodes", "1", "--out", str(tmp_path / "e")]) == 0
+    assert eval_ex.main([str(tmp_path / "run"), "--targets", "2", "--episodes", "1", "--against", "handcrafted",
+                         "--out", str(tmp_path / "e")]) == 0  # the default compares with the shipped attention too
     text = (tmp_path / "e" / "results.md").read_text()
-    assert "run" in text and "attention" in text and "handcrafted" in text
+    assert "run" in text and "handcrafted" in text

@@ -62,7 +62,7 @@ def test_warm_started_team_network_acts_as_independent_attention_copies():
     p2["mates"]["out"]["w"] = jnp.ones_like(p2["mates"]["out"]["w"]) * 0.1
     moved = np.asarray(TeamNetworkPolicy(apply, p2)(jax.random.PRNGKey(0), obs, s, TEAM))
     assert not np.allclose(moved, joint)
-    with pytest.raises(ValueError, match="init_from must name a shipped attention policy"):
+    with pytest.raises(ValueError, match="init_from must name an attention policy"):
         warm_started(init, nets.AttentionTeamConfig(init_from="lstm"))
 
 
