@@ -19,6 +19,8 @@ NET, NET_CONFIG = "attention", nets.default_config("attention")
 _, APPLY = nets.make(NET, NET_CONFIG)
 NET_PARAMS = nets.make(NET, NET_CONFIG)[0](jax.random.PRNGKey(1), PARAMS.obs_dim)
 SMALL = dict(samples=4, horizon=6, perturb_steps=3, replan=2, noise=0.4)
+SEARCH = Search(APPLY, NET_PARAMS, **SMALL)
+SCORES = jax.jit(SEARCH.scores, static_argnums=2)  # compiled once for the module
 
 
 @jax.jit
@@ -34,11 +36,11 @@ _transition = jax.jit(lambda s, a, k: transition(s, a, draw_noise(k, PARAMS), PA
 def test_score_equals_a_step_by_step_reference():
     """Discounted reward plus the critic's value at the horizon, computed by a Python loop over
     `transition` with the keys the search splits, for the prior and a perturbed sequence."""
-    search = Search(APPLY, NET_PARAMS, **SMALL)
+    search = SEARCH
     _, state = reset(jax.random.PRNGKey(3), PARAMS)
     key = jax.random.PRNGKey(4)
     perturb = jnp.stack([jnp.zeros((3, 3)), 0.5 * jnp.ones((3, 3))])
-    got = np.asarray(jax.jit(search.scores, static_argnums=2)(key, state, PARAMS, perturb))
+    got = np.asarray(SCORES(key, state, PARAMS, perturb))
     keys = jax.random.split(key, search.horizon)
     for i in range(2):
         s, ret, disc = state, 0.0, 1.0
@@ -63,12 +65,11 @@ def test_without_noise_it_flies_the_prior():
 
 
 def test_the_plan_scores_at_least_the_prior():
-    search = Search(APPLY, NET_PARAMS, **SMALL)
     _, state = reset(jax.random.PRNGKey(6), PARAMS)
     key = jax.random.PRNGKey(7)
-    best = jax.jit(search.plan, static_argnums=2)(key, state, PARAMS, jnp.zeros((3, 3)))
+    best = jax.jit(SEARCH.plan, static_argnums=2)(key, state, PARAMS, jnp.zeros((3, 3)))
     _, k_sim = jax.random.split(key)
-    s_best, s_prior = search.scores(k_sim, state, PARAMS, jnp.stack([best, jnp.zeros((3, 3))]))
+    s_best, s_prior = SCORES(k_sim, state, PARAMS, jnp.stack([best, jnp.zeros((3, 3))]))
     assert float(s_best) >= float(s_prior) - 1e-4
     assert float(jnp.max(jnp.abs(best))) > 0.0  # from a fresh start some perturbation beat the prior here
 
