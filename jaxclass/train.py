@@ -1,7 +1,7 @@
 """Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|distill|ppo|paper] [flags]`.
 
 With no arguments it runs the embedded `default` preset: 1M steps of distillation from the
-shipped single-target network, then 0.5M of PPO, on 1-10 targets (about 4 minutes on a 2-core
+shipped single-target network, then 0.5M of PPO, on 1-10 targets (about 3 minutes on a 2-core
 CPU), and closes with a table of this run against the handcrafted rule and the shipped attention
 policy (`jaxclass.closing_table`). Every `PPOConfig` field has a flag (`--num-envs 128`, `--phases 1000000:1:12,...`),
 every `EnvParams` field is set with `--env FIELD=VALUE` (`--env dynamics=social_forces`,

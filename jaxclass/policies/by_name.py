@@ -58,13 +58,14 @@ def search_policies(search_texts: list[str] = ()) -> NamedPolicy:
 def resolve_policies(spec: str, search_texts: list[str] = ()) -> list[NamedPolicy]:
     """Comma-separated names -> one `NamedPolicy` each, in order (`search` with its
     `--search FIELD=VALUE` settings)."""
+    names = [s for s in spec.split(",") if s]
+    if search_texts and SEARCH not in names:
+        raise PolicySpecError("--search sets the search's fields: add 'search' to --policy")
     out = []
-    for name in [s for s in spec.split(",") if s]:
+    for name in names:
         if name == SEARCH:
             out.append(search_policies(search_texts))
             continue
-        if search_texts and SEARCH not in spec.split(","):
-            raise PolicySpecError("--search sets the search's fields: add 'search' to --policy")
         if name in BUILTIN:
             out.append(NamedPolicy(name, [BUILTIN[name]]))
             continue

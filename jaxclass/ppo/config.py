@@ -132,7 +132,7 @@ class PPOConfig:
 
 PRESETS = {
     # the README's main job (issue 27): the recipe below, short. 1M steps of DAgger from the shipped
-    # single-target network, then 0.5M of PPO, on 1-10 targets: about 4 minutes on a 2-core CPU,
+    # single-target network, then 0.5M of PPO, on 1-10 targets: about 3 minutes on a 2-core CPU,
     # and a policy that beats the handcrafted rule at 5 and 10 targets (the closing table says so)
     "default": PPOConfig(phases=(Phase(500_000, 1, 10),), num_envs=64, rollout_steps=64, num_epochs=4,
                          updates_per_chunk=10, vf_coef=0.05, lr_schedule="linear", teacher="single_target",
