@@ -71,13 +71,13 @@ def test_closing_episodes_flag():
 
 
 def test_non_finite_loss_stops_and_keeps_last_good_checkpoint(tmp_path, monkeypatch):
-    real = train.step_batch
+    real = train.compiled.step_batch
 
     def poisoned(keys, state, action, params):
         obs, s, r, term, trunc, info = real(keys, state, action, params)
         return obs, s, jnp.where(state.time_step >= 40, jnp.nan, r), term, trunc, info
 
-    monkeypatch.setattr(train, "step_batch", poisoned)
+    monkeypatch.setattr(train.compiled, "step_batch", poisoned)  # what build() steps with
     with pytest.raises(train.NonFiniteLoss):
         train.run(TINY, tmp_path, log=lambda *a, **k: None)
     # update 1 covers steps 0-31 (finite), update 2 reaches step 40: only update 1 is kept

@@ -1,0 +1,233 @@
+"""The command line of `python -m jaxclass.train`: flags, the run's config assembled from them
+(preset < --config file < PPOConfig flags < --env / --net), checks that exit 2 with the field
+and its allowed range, then processes and devices, the run and its closing table."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import jax
+
+from jaxclass import launch, nets, settings
+from jaxclass.policies import teacher_policy
+from jaxclass.ppo import PRESETS, Phase, PPOConfig, checkpoint
+from jaxclass.ppo.trainer import check_shards
+from jaxclass.sim import EnvParams
+from jaxclass.sim.classifier import check_observation_files
+from jaxclass.train.loop import CHECKPOINT, NonFiniteLoss, run
+from jaxclass.train.report import closing, closing_episodes
+from jaxclass.train_config import TrainConfig, assign_env, assign_net
+
+DESCRIPTION = ("Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|distill|ppo|paper] "
+               "[flags]`.")
+
+
+def _parse_phases(text: str) -> tuple:
+    phases = []
+    for part in text.split(","):
+        bits = part.split(":")
+        if len(bits) != 3:
+            raise argparse.ArgumentTypeError(f"phase {part!r} must be STEPS:MIN_TARGETS:MAX_TARGETS")
+        try:
+            phases.append(Phase(*(int(float(b)) for b in bits)))
+        except ValueError as err:
+            raise argparse.ArgumentTypeError(str(err))
+    return tuple(phases)
+
+
+def _parse_bool(text: str) -> bool:
+    if text.lower() in ("1", "true", "yes", "on"):
+        return True
+    if text.lower() in ("0", "false", "no", "off"):
+        return False
+    raise argparse.ArgumentTypeError(f"expected true or false, got {text!r}")
+
+
+def make_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="python -m jaxclass.train", description=DESCRIPTION,
+                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap.add_argument("--preset", choices=sorted(PRESETS), default="default")
+    ap.add_argument("--config", type=Path, help="JSON file of TrainConfig fields (PPOConfig fields, \"env\": {EnvParams "
+                                                "fields}, \"network_config\": {network fields}); a config.json")
+    ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE",
+                    help="set an EnvParams field, e.g. dynamics=social_forces, pose_library=lib.npz, social.v0=3 "
+                         "(repeatable; target counts come from --phases)")
+    ap.add_argument("--net", action="append", default=[], metavar="FIELD=VALUE",
+                    help="set a field of the network's config, e.g. num_heads=8 (repeatable)")
+    ap.add_argument("--out", type=Path, help="run folder (default runs/<preset>-<time>)")
+    ap.add_argument("--resume", type=Path, help="continue the run in this folder")
+    ap.add_argument("--closing-episodes", default="auto", metavar="N|auto",
+                    help="episodes per count of the closing table (this run against handcrafted and the shipped "
+                         "attention policy at 3, 5, 10 targets, also written to summary.json; jaxclass.closing_table); "
+                         "0: none; auto: 16 for runs of at least 1M env steps, none for shorter ones")
+    ap.add_argument("--stop-after", type=int, metavar="UPDATES",
+                    help="stop after this many updates (checkpointed; continue with --resume), e.g. to fit a time slot")
+    par = ap.add_argument_group("processes (docs/training.md, \"Several processes and hosts\")")
+    par.add_argument("--local-processes", type=int, default=1,
+                     help="start this many processes on this machine, each on its own share of the CPU cores")
+    par.add_argument("--cpu-devices", default="auto", metavar="N|auto",
+                     help="XLA CPU devices in this process, the environments split over them; auto: one per core "
+                          "that divides num_envs and minibatch_size")
+    par.add_argument("--cpu-cores", metavar="LIST", help="pin this process to these CPU cores, e.g. 0 or 0,2-3")
+    par.add_argument("--coordinator", help=f"HOST:PORT of process 0 of a multi-process job (or ${launch.ENV_COORDINATOR})")
+    par.add_argument("--num-processes", type=int, help=f"processes in the job (or ${launch.ENV_NUM_PROCESSES})")
+    par.add_argument("--process-id", type=int,
+                     help=f"this process's index, 0 writes the run folder (or ${launch.ENV_PROCESS_ID})")
+    fields = ap.add_argument_group("PPOConfig fields (override preset and --config)")
+    for f in dataclasses.fields(PPOConfig):
+        flag = "--" + f.name.replace("_", "-")
+        if f.name == "phases":
+            fields.add_argument(flag, type=_parse_phases, help="STEPS:MIN:MAX[,STEPS:MIN:MAX...]")
+        elif f.type in ("bool", bool):
+            fields.add_argument(flag, type=_parse_bool, metavar="true|false")
+        elif f.type in ("int", int):
+            fields.add_argument(flag, type=int)
+        elif f.type in ("float", float):
+            fields.add_argument(flag, type=float)
+        else:
+            fields.add_argument(flag, type=str)
+    return ap
+
+
+def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
+    """preset < --config file < PPOConfig flags < --env / --net assignments."""
+    config = PRESETS[args.preset].to_dict()
+    try:
+        if args.config is not None:
+            try:
+                data = json.loads(args.config.read_text())
+            except (OSError, json.JSONDecodeError) as err:
+                ap.error(f"--config {args.config}: {err}")
+            if not isinstance(data, dict):
+                ap.error(f"--config {args.config}: must hold a JSON object of TrainConfig fields")
+            config = _with_network_change(config, data)
+        overrides = {f.name: getattr(args, f.name) for f in dataclasses.fields(PPOConfig)
+                     if getattr(args, f.name) is not None}
+        config = _with_network_change(config, overrides)
+        network = config.get("network", PPOConfig.network)
+        nets.check_network(network)
+        env, net = EnvParams.from_dict(config.get("env", {})), nets.config_from_dict(network, config.get("network_config"))
+        for text in args.env:
+            env = assign_env(env, text)
+        for text in args.net:
+            net = assign_net(net, text)
+        config = TrainConfig.from_dict(dict(config, env=env.to_dict(), network_config=settings.to_dict(net)))
+        if config.teacher and check_teacher:
+            teacher_policy(config.teacher)  # a clear error now rather than after the first compile
+        return config
+    except (ValueError, TypeError) as err:
+        ap.error(str(err))
+
+
+def _with_network_change(base: dict, changes: dict) -> dict:
+    """`base` updated by `changes`; a change of network drops the old network's config (unless
+    `changes` gives one) and `env` changes merge field by field."""
+    out = {**base, **changes}
+    if "network" in changes and changes["network"] != base.get("network") and "network_config" not in changes:
+        out.pop("network_config", None)
+    if isinstance(base.get("env"), dict) and isinstance(changes.get("env"), dict):
+        out["env"] = {**base["env"], **changes["env"]}
+    return out
+
+
+def _check_flags(args, ap):
+    """Flags that need no config: --stop-after, --local-processes, --cpu-cores, the job's settings."""
+    try:
+        job = launch.settings_from(args.coordinator, args.num_processes, args.process_id)
+    except ValueError as err:
+        ap.error(str(err))
+    if args.stop_after is not None and args.stop_after < 1:
+        ap.error(f"--stop-after must be at least 1, got {args.stop_after}")
+    if not 1 <= args.local_processes <= 1024:
+        ap.error(f"--local-processes must be in [1, 1024], got {args.local_processes}")
+    if args.local_processes > 1 and job is not None:
+        ap.error("--local-processes starts its own job; do not combine it with --coordinator/--num-processes")
+    if args.cpu_cores is not None:
+        try:
+            os.sched_setaffinity(0, launch.parse_cores(args.cpu_cores))  # before JAX starts its threads
+        except ValueError as err:
+            ap.error(str(err))
+    return job
+
+
+def _resumed_config(folder: Path, ap) -> TrainConfig:
+    if not (folder / "config.json").exists():
+        ap.error(f"--resume {folder}: no config.json there (not a run folder)")
+    try:
+        config = TrainConfig.from_dict(json.loads((folder / "config.json").read_text()))
+    except (ValueError, TypeError, json.JSONDecodeError) as err:
+        ap.error(f"--resume {folder}: {err}")
+    try:
+        checkpoint.read_meta(folder / CHECKPOINT)
+    except checkpoint.ArtifactError as err:
+        ap.error(f"--resume: {err}")
+    return config
+
+
+def _request_devices(args, ap, config) -> None:
+    if args.cpu_devices == "auto":
+        launch.request_cpu_devices(launch.auto_cpu_devices(config.num_envs, config.minibatch_size))
+        return
+    try:
+        n = int(args.cpu_devices)
+        if not 1 <= n <= 1024:
+            raise ValueError
+    except ValueError:
+        ap.error(f"--cpu-devices must be auto or an int in [1, 1024], got {args.cpu_devices!r}")
+    launch.request_cpu_devices(n)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    ap = make_parser()
+    args = ap.parse_args(argv)
+    job = _check_flags(args, ap)
+    resume = args.resume is not None
+    if resume:
+        config, out = _resumed_config(args.resume, ap), args.resume
+    else:
+        config = config_from_args(args, ap, check_teacher=False)  # loading a teacher would start JAX
+        out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
+    try:
+        episodes = closing_episodes(args.closing_episodes, config)
+    except ValueError as err:
+        ap.error(str(err))
+    if args.local_processes > 1:
+        try:
+            check_shards(config, args.local_processes)
+        except ValueError as err:
+            ap.error(f"{err} (--local-processes)")
+        return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),
+                                  args.local_processes)
+    _request_devices(args, ap, config)
+    if job is not None:
+        launch.initialize(*job)  # before any other JAX work
+    if config.teacher and not resume:
+        try:
+            teacher_policy(config.teacher)  # the teacher's check, now that JAX may start
+        except (ValueError, TypeError) as err:
+            ap.error(str(err))
+    try:
+        check_shards(config, jax.device_count())
+        check_observation_files(config.env)
+    except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
+        ap.error(str(err))
+    try:
+        result = run(config, out, resume, stop_after=args.stop_after)
+    except checkpoint.ArtifactError as err:  # a checkpoint of another configuration
+        print(f"error: {'--resume: ' if resume else ''}{err}", file=sys.stderr)
+        return 2
+    except NonFiniteLoss as err:
+        print(f"error: {err}; stopped, the last good checkpoint is kept in {out / CHECKPOINT}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+    if result and not result.get("stopped") and episodes:
+        closing(config, out, episodes)
+    return 0

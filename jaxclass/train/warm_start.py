@@ -1,0 +1,40 @@
+"""Warm starts: a network that starts as a trained attention policy (`network_config.init_from`,
+a shipped name or a run folder, and `init_seed`, which of its training seeds)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass import files
+from jaxclass.policies import load_policy
+
+
+def warm_started(net_init, network_config):
+    """`net_init` with the target encoder, pooling and heads of the policy
+    `network_config.init_from` (its seed `init_seed`) copied in: the attention network then starts
+    as that policy (fine-tuning), the team network as independent copies of it
+    (`jaxclass.nets.attention_team_policy`)."""
+    name = getattr(network_config, "init_from", "")
+    if not name:
+        return net_init
+    from jaxclass.policies.networks import load_shipped
+
+    if Path(name).is_dir():  # a run folder of python -m jaxclass.train: its final policy
+        trained, what = load_policy(Path(name) / files.POLICY_FILE), f"run folder {name}"
+    else:
+        trained, what = load_shipped(name), repr(name)
+    if trained.network != "attention":
+        raise ValueError(f"network_config.init_from must name an attention policy (shipped or a run folder), {what} "
+                         f"is {trained.network!r}")
+    seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
+    if network_config.init_seed >= seeds:
+        raise ValueError(f"network_config.init_seed must be in [0, {seeds - 1}] for {what}, got {network_config.init_seed}")
+    base = jax.tree_util.tree_map(lambda x: jnp.asarray(x[network_config.init_seed]), trained.params)
+
+    def init(key, obs_dim):
+        return dict(net_init(key, obs_dim), sab=base["sab"], pma=base["pma"], heads=base["heads"])
+
+    return init
