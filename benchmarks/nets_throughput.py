@@ -111,13 +111,13 @@ def make(name: str):
     init, apply = nets.make("attention")
     if name == "attention-autodiff":
         return init, with_autodiff_formulas(apply)
-    return init, lambda *args: apply(*args)  # no `batched` attribute: batched by jax.vmap
+    return init, lambda *args: apply(*args)  # a plain function, no apply_batched: batched by jax.vmap
 
 
 def with_autodiff_formulas(apply):
     """A per-observation attention `apply` run with autodiff of the plain layer-norm and attention
-    formulas in place of their hand-written VJPs, while it is traced (jit traces lazily); no
-    `batched` attribute, so it is batched by jax.vmap. The benchmark's and the tests' reference."""
+    formulas in place of their hand-written VJPs, while it is traced (jit traces lazily); a plain
+    function (no `Network.apply_batched`), so it is batched by jax.vmap. The benchmark's and the tests' reference."""
     from unittest import mock
 
     from jaxclass.nets import attention, attention_policy, blocks, layer_norm, set_encoder

@@ -77,8 +77,8 @@ def split(config, targets: int, repeats: int = 2) -> dict:
     from jaxclass.sim import reset, step_batch
 
     env_params = train.env_params_for(config, config.phases[0])
-    init, apply = nets.make(config.network)
-    tr = make_trainer(config, env_params, reset, apply, init, env_params.obs_dim, step_batch=step_batch)
+    net = nets.make(config.network)  # the Network, as jaxclass.train passes it (its batched form)
+    tr = make_trainer(config, env_params, reset, net, net.init, env_params.obs_dim, step_batch=step_batch)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))
     n, t_len = config.num_envs, config.rollout_steps
 

@@ -15,13 +15,13 @@ from jaxclass.ppo.batch_apply import batch_apply
 
 def _plain_apply(config):
     """The per-observation policy with every custom VJP replaced by autodiff of its formula."""
-    return with_autodiff_formulas(nets.make("attention", config)[1])
+    return with_autodiff_formulas(nets.make("attention", config).apply)
 
 
 def _draw(config, b, m, key=jax.random.PRNGKey(0)):
     """Perturbed parameters (no gradient trivially zero), features, a mask with no, all and one
     real target among its rows, and cotangents for the three outputs."""
-    init = nets.make("attention", config)[0]
+    init = nets.make("attention", config).init
 
     @jax.jit
     def setup(key):  # one compile for all the draws
@@ -62,7 +62,7 @@ def reference():
 
 def test_batched_values_and_gradients_match_vmap_of_autodiff(reference):
     draws, (want_out, want) = reference
-    got_out, got = _outputs_and_grad(nets.make("attention", CONFIG)[1].batched, *draws)
+    got_out, got = _outputs_and_grad(nets.make("attention", CONFIG).apply_batched, *draws)
     for g, w in zip(got_out, want_out):
         np.testing.assert_allclose(g, w, rtol=1e-5, atol=1e-5)
     # some log-stds must be clipped, some not, so both branches of the clip gradient are checked
@@ -87,7 +87,7 @@ def test_bfloat16_products_stay_close_to_float32():
     layer norms and softmaxes, not the rounding of the backward products. Far from initial
     parameters, where softmaxes saturate, it grows: 30-50% on the perturbed draws above.)"""
     b, m = 64, 12
-    params = nets.make("attention", CONFIG)[0](jax.random.PRNGKey(5), NUM_FEATURES)
+    params = nets.make("attention", CONFIG).init(jax.random.PRNGKey(5), NUM_FEATURES)
     k = jax.random.split(jax.random.PRNGKey(6), 5)
     features = jax.random.normal(k[0], (b, m, NUM_FEATURES))
     mask = jnp.arange(m)[None] < jax.random.randint(k[1], (b, 1), 1, m + 1)
@@ -95,7 +95,7 @@ def test_bfloat16_products_stay_close_to_float32():
     draws = (params, features, mask, cts)
     want_out, want = _outputs_and_grad(jax.vmap(_plain_apply(CONFIG), in_axes=(None, 0, 0)), *draws)
     apply = nets.make("attention", dataclasses.replace(CONFIG, matmul_dtype="bfloat16"))[1]
-    got_out, got = _outputs_and_grad(apply.batched, *draws)
+    got_out, got = _outputs_and_grad(apply.apply_batched, *draws)
 
     def rel(g, w):
         return float(np.linalg.norm(np.asarray(g) - w) / np.linalg.norm(w))
@@ -113,7 +113,7 @@ def test_bfloat16_products_stay_close_to_float32():
     # some biases take sums of cotangents that no rounded product touches; every weight's gradient moves
     assert min(v for n, v in grad_err.items() if n.endswith("['w']")) > 1e-4, grad_err
     # the per-observation policy (evaluation, acting) computes in float32 whatever the setting
-    plain = jax.jit(jax.vmap(nets.make("attention", CONFIG)[1], in_axes=(None, 0, 0)))
+    plain = jax.jit(jax.vmap(nets.make("attention", CONFIG).apply, in_axes=(None, 0, 0)))
     for g, w in zip(jax.jit(jax.vmap(apply, in_axes=(None, 0, 0)))(params, features, mask),
                     plain(params, features, mask)):
         np.testing.assert_array_equal(g, w)
@@ -129,7 +129,7 @@ def test_batched_gradient_is_finite_with_no_real_target_anywhere():
     params = init(jax.random.PRNGKey(0), NUM_FEATURES)
     features = jnp.full((3, 4, NUM_FEATURES), 1e3)
     mask = jnp.zeros((3, 4), bool)
-    g = jax.jit(jax.grad(lambda p: jnp.sum(apply.batched(p, features, mask)[2])))(params)
+    g = jax.jit(jax.grad(lambda p: jnp.sum(apply.apply_batched(p, features, mask)[2])))(params)
     g = jax.device_get(g)
     assert all(np.all(np.isfinite(x)) for x in jax.tree.leaves(g))
     # the value still depends on the PMA seed (the pooled vector is the seed), so it has a gradient
@@ -137,11 +137,12 @@ def test_batched_gradient_is_finite_with_no_real_target_anywhere():
 
 
 def test_learner_uses_the_batched_form_where_a_network_has_one():
-    _, attention = nets.make("attention")
+    attention = nets.make("attention")
     _, deepsets = nets.make("deepsets")
-    assert batch_apply(attention) is attention.batched
-    assert not hasattr(deepsets, "batched")
-    params = nets.make("deepsets")[0](jax.random.PRNGKey(0), NUM_FEATURES)
+    assert batch_apply(attention) is attention.apply_batched
+    assert nets.make("deepsets").apply_batched is None  # batched by jax.vmap
+    assert batch_apply(attention.apply) is not attention.apply_batched  # a plain function: jax.vmap
+    params = nets.make("deepsets").init(jax.random.PRNGKey(0), NUM_FEATURES)
     f = jax.random.normal(jax.random.PRNGKey(1), (2, 3, NUM_FEATURES))
     mask = jnp.ones((2, 3), bool)
     want = jax.vmap(deepsets, in_axes=(None, 0, 0))(params, f, mask)

@@ -111,7 +111,8 @@ def test_single_target_network_runs_sequentially():
     from jaxclass.policies import Sequential
     from jaxclass.sim import reset
 
-    init, apply = nets.make("single_target")
+    net = nets.make("single_target")
+    init = net.init
     p = EnvParams(min_targets=4, max_targets=4)
     params = init(jax.random.PRNGKey(0), p.obs_dim)
     stacked = jax.tree_util.tree_map(lambda x: x[None], params)
@@ -122,7 +123,7 @@ def test_single_target_network_runs_sequentially():
     obs, state = reset(jax.random.PRNGKey(1), p)
     a, j = pol(jax.random.PRNGKey(2), obs, state, p, jax.numpy.int32(3))
     assert int(j) == 3
-    mean, _, _ = apply.apply_one(params, obs.features[3])
+    mean, _, _ = net.apply_one(params, obs.features[3])
     np.testing.assert_allclose(np.asarray(a), np.clip(np.asarray(mean), -1, 1), rtol=1e-5, atol=1e-6)
 
 

@@ -20,8 +20,9 @@ from conftest import OPTIMISED
 @pytest.mark.slow
 def test_attention_policy_beats_random_after_a_short_run():
     config = PPOConfig(num_envs=64, rollout_steps=64, num_epochs=4, updates_per_chunk=25)
-    init, apply = nets.make("attention")
-    tr = make_trainer(config, EnvParams(min_targets=1, max_targets=1, randomize_beliefs=True), reset, apply, init, NUM_FEATURES,
+    net = nets.make("attention")  # the Network: the learner uses its batched form, as jaxclass.train does
+    tr = make_trainer(config, EnvParams(min_targets=1, max_targets=1, randomize_beliefs=True), reset, net, net.init,
+                      NUM_FEATURES,
                       step_batch=step_batch)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))
     chunk = jax.jit(tr.update_chunk, compiler_options=OPTIMISED)  # runs ~40 s: XLA's full optimisation

@@ -17,7 +17,7 @@ from jaxclass.sim import EnvParams, draw_noise, observe, reset, transition
 PARAMS = EnvParams(max_targets=4, min_targets=4)
 NET, NET_CONFIG = "attention", nets.default_config("attention")
 _, APPLY = nets.make(NET, NET_CONFIG)
-NET_PARAMS = nets.make(NET, NET_CONFIG)[0](jax.random.PRNGKey(1), PARAMS.obs_dim)
+NET_PARAMS = nets.make(NET, NET_CONFIG).init(jax.random.PRNGKey(1), PARAMS.obs_dim)
 SMALL = dict(samples=4, horizon=6, perturb_steps=3, replan=2, noise=0.4)
 SEARCH = Search(APPLY, NET_PARAMS, **SMALL)
 SCORES = jax.jit(SEARCH.scores, static_argnums=2)  # compiled once for the module

@@ -21,6 +21,7 @@ from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.set_encoder import init_sab, sab
 from jaxclass.validate import check_choice
+from jaxclass.nets.network import Network
 
 
 MATMUL_DTYPES = ("float32", "bfloat16")
@@ -99,5 +100,4 @@ def make_attention(config: AttentionConfig):
         return attention_batch(params, features, mask, config.num_heads, config.log_std_min, config.log_std_max,
                                config.matmul_dtype)
 
-    apply.batched = batched
-    return init, apply
+    return Network(init, apply, apply_batched=batched)

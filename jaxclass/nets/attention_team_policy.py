@@ -26,6 +26,7 @@ from jaxclass.nets.config_checks import check_dims, check_warm_start
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.set_encoder import init_sab, sab
+from jaxclass.nets.network import Network
 
 MATE_DIM = 6  # jaxclass.sim.team.MATE_DIM: relative position (2), velocity (2), heading (cos, sin)
 
@@ -81,4 +82,4 @@ def make_attention_team(config: AttentionTeamConfig):
         mean, log_std, value = jax.vmap(one_drone, in_axes=(None, 0, 0))(params, features, mask)
         return mean.reshape(-1), log_std.reshape(-1), jnp.mean(value)
 
-    return init, apply
+    return Network(init, apply)

@@ -15,6 +15,7 @@ from jaxclass.nets.attention_policy import AttentionConfig
 from jaxclass.nets.blocks import init_ln_res_ln, ln_res_ln
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.set_encoder import init_sab, sab
+from jaxclass.nets.network import Network
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,4 +42,4 @@ def make_deepsets(config: DeepSetsConfig):
         e2 = ln_res_ln(params["pool"], masked_mean(e1, mask))
         return apply_heads(params["heads"], e2, config.log_std_min, config.log_std_max)
 
-    return init, apply
+    return Network(init, apply)

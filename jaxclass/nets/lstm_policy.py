@@ -18,6 +18,7 @@ from jaxclass.nets.config_checks import check_dims
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.lstm_cell import init_lstm_cell, lstm_cell
+from jaxclass.nets.network import Network
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,4 +68,4 @@ def make_lstm(config: LSTMConfig):
         h = read_sequence(params, config, x, read)
         return apply_heads(params["heads"], h, config.log_std_min, config.log_std_max)
 
-    return init, apply
+    return Network(init, apply)

@@ -13,6 +13,7 @@ import jax.numpy as jnp
 from jaxclass.nets.config_checks import check_dims, check_hidden
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
+from jaxclass.nets.network import Network
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,4 +44,4 @@ def make_mlp(config: MLPConfig):
             x = jnp.tanh(linear(layer, x))
         return apply_heads(params["heads"], x, config.log_std_min, config.log_std_max)
 
-    return init, apply
+    return Network(init, apply)

@@ -1,4 +1,4 @@
-"""`make(name, config=None) -> (init, apply)`: the networks by name."""
+"""`make(name, config=None) -> Network`: the networks by name."""
 
 from __future__ import annotations
 
@@ -39,10 +39,12 @@ def config_from_dict(name: str, data):
 
 
 def make(name: str, config=None):
-    """(init, apply) of network `name`; `config=None` is its documented default.
+    """Network `name` (`jaxclass.nets.Network`: init, apply, its batched form where it has one);
+    `config=None` is its documented default. Unpacks as `init, apply = make(name)`.
 
     `params = init(key, obs_dim)`; `mean, log_std, value = apply(params, features, mask)` for
-    one observation (features (M, obs_dim), mask (M,)); batch with `jax.vmap`.
+    one observation (features (M, obs_dim), mask (M,)); batch with `jax.vmap` or
+    `jaxclass.ppo.batch_apply`.
     """
     config_cls, factory = _lookup(name)
     config = config_cls() if config is None else config

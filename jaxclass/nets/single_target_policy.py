@@ -15,6 +15,7 @@ from jaxclass.nets.config_checks import check_hidden
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.features import CLASSIFIED, REL_POS
+from jaxclass.nets.network import Network
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,5 +53,4 @@ def make_single_target(config: SingleTargetConfig):
         j, any_left = nearest_unclassified(features, mask)
         return apply_one(params, jnp.where(any_left, features[j], 0.0))
 
-    apply.apply_one = apply_one
-    return init, apply
+    return Network(init, apply, apply_one=apply_one)
