@@ -26,13 +26,14 @@ from typing import Callable
 import chex
 import jax
 import jax.numpy as jnp
-import optax
 
 from jaxclass.ppo import distribution as dist
 from jaxclass.ppo.batch_apply import batch_apply
 from jaxclass.ppo.config import PPOConfig
-from jaxclass.ppo.sharding import local_key, pmean, psum, rollout_keys
-from jaxclass.ppo.trainer import EPISODE_KEYS, bootstrap_gae, check_shards, minibatch_epochs
+from jaxclass.ppo.collect import collect, episode_means, flatten
+from jaxclass.ppo.optimizer import make_distill_optimizer, minibatch_epochs
+from jaxclass.ppo.sharding import local_key, pmean
+from jaxclass.ppo.trainer import check_shards
 
 
 @chex.dataclass
@@ -74,8 +75,7 @@ def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: C
         raise ValueError("make_distiller needs PPOConfig.distill_steps > 0")
     check_shards(config, num_shards)
     n, t_len = config.num_envs // num_shards, config.rollout_steps
-    optimizer = optax.chain(optax.clip_by_global_norm(config.max_grad_norm),
-                            optax.adam(config.distill_learning_rate, eps=1e-5))
+    optimizer = make_distill_optimizer(config)
     v_apply = batch_apply(apply)
     v_teacher_init = jax.vmap(teacher_init, in_axes=(0, 0, None))
     v_teacher_act = jax.vmap(teacher_act, in_axes=(0, 0, 0, None, 0))
@@ -94,53 +94,35 @@ def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: C
     def update(ds: DistillState):
         beta = jnp.clip(1.0 - ds.env_steps.astype(jnp.float32) / beta_steps, 0.0, 1.0)
 
-        def body(carry, _):
-            env_state, obs, t_carry, key = carry
-            key, k_s, k_t, k_mix, k_env = jax.random.split(key, 5)
-            mean, log_std, value = v_apply(ds.params, obs.features, obs.mask)
+        def act(k_act, obs, env_state, mean, log_std, t_carry):  # DAgger: the teacher's label, mixed in
+            k_s, k_t, k_mix = k_act
             label, t_carry = v_teacher_act(jax.random.split(k_t, n), obs, env_state, env_params, t_carry)
             label = jnp.clip(label, -1.0, 1.0)
             use_teacher = jax.random.uniform(k_mix, (n,)) < beta
             action = jnp.where(use_teacher[:, None], label, dist.sample(k_s, mean, log_std))
-            obs2, env_state2, reward, term, trunc, info = step_batch(
-                jax.random.split(k_env, n), env_state, jnp.clip(action, -1.0, 1.0), env_params)
-            done = term | trunc
-            fresh = v_teacher_init(obs2, env_state2, env_params)
-            t_carry = jax.tree_util.tree_map(
-                lambda a, b: jnp.where(done.reshape(done.shape + (1,) * (a.ndim - 1)), a, b), fresh, t_carry)
-            final = info["final_obs"]
-            final_value = jax.lax.cond(jnp.any(trunc), lambda: v_apply(ds.params, final.features, final.mask)[2],
-                                       lambda: jnp.zeros_like(value))
-            d = done.astype(jnp.float32)
-            episode = {k: jnp.sum(d * info[k]) for k in EPISODE_KEYS if k in info}
-            episode["episodes"] = jnp.sum(d)
-            out = dict(features=obs.features, mask=obs.mask, label=label, value=value, reward=reward, term=term,
-                       trunc=trunc, final_value=final_value, teacher=use_teacher.astype(jnp.float32))
-            return (env_state2, obs2, t_carry, key), (out, episode)
+            return action, dict(label=label, teacher=use_teacher.astype(jnp.float32)), t_carry
 
-        key0, next_key = rollout_keys(ds.key, axis_name)
-        (env_state, obs, t_carry, key), (traj, episode) = jax.lax.scan(
-            body, (ds.env_state, ds.obs, ds.teacher_carry, key0), None, length=t_len)
-        key = key if next_key is None else next_key
-        last_value = v_apply(ds.params, obs.features, obs.mask)[2]
-        _, target = bootstrap_gae(traj, last_value, config)
-        flat = lambda x: x.reshape((n * t_len,) + x.shape[2:])
+        def reset_carry(obs, env_state, done, t_carry):  # a new episode: the teacher's memory starts again
+            fresh = v_teacher_init(obs, env_state, env_params)
+            return jax.tree_util.tree_map(
+                lambda a, b: jnp.where(done.reshape(done.shape + (1,) * (a.ndim - 1)), a, b), fresh, t_carry)
+
+        r = collect(ds.params, ds.env_state, ds.obs, ds.key, ds.teacher_carry, v_apply=v_apply, act=act,
+                    num_act_keys=3, step_batch=step_batch, env_params=env_params, n=n, t_len=t_len, config=config,
+                    axis_name=axis_name, reset_carry=reset_carry)
+        traj, key = r.traj, r.key
+        flat = lambda x: flatten(x, n, t_len)
         batch = {"features": flat(traj["features"]), "mask": flat(traj["mask"]), "label": flat(traj["label"]),
-                 "target": flat(target)}
+                 "target": flat(r.targets)}
         key, k_epochs = jax.random.split(key)
         loss = lambda p, b: distill_loss(p, apply, b, config.vf_coef, config.vf_clip)
         (params, opt_state), aux = minibatch_epochs(local_key(k_epochs, axis_name), ds.params, ds.opt_state, batch,
                                                     loss, optimizer, config, axis_name, num_shards)
         metrics = jax.tree_util.tree_map(jnp.mean, pmean(aux, axis_name))
-        episode = psum(jax.tree_util.tree_map(jnp.sum, episode), axis_name)
-        episodes = jnp.maximum(episode["episodes"], 1.0)
-        metrics.update(beta=beta, episodes=episode["episodes"],
+        metrics.update(beta=beta, **episode_means(r.episode),
                        **pmean(dict(teacher_share=jnp.mean(traj["teacher"]), reward_mean=jnp.mean(traj["reward"]),
                                     value_mean=jnp.mean(traj["value"])), axis_name))
-        for k in EPISODE_KEYS:
-            if k in episode:
-                metrics[k] = jnp.where(episode["episodes"] > 0, episode[k] / episodes, jnp.nan)
-        new = ds.replace(params=params, opt_state=opt_state, env_state=env_state, obs=obs, teacher_carry=t_carry,
+        new = ds.replace(params=params, opt_state=opt_state, env_state=r.env_state, obs=r.obs, teacher_carry=r.carry,
                          key=key, update=ds.update + 1, env_steps=ds.env_steps + config.steps_per_update)
         metrics["env_steps"] = new.env_steps
         return new, metrics

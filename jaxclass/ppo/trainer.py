@@ -6,7 +6,8 @@ The trainer knows neither the environment nor the network: it takes
     `jax.vmap` of a per-episode `step`), with `obs.features`, `obs.mask` and `info["final_obs"]`
     (the observation reached before an auto-reset, to bootstrap truncated episodes);
   - `apply(params, features, mask) -> (mean, log_std, value)` for one observation.
-Stages, each one scan: rollout (env step), GAE (reverse scan), epochs x minibatches (loss).
+Stages, each one scan: rollout (env step, `jaxclass.ppo.collect`, shared with the distiller), GAE
+(reverse scan), epochs x minibatches (loss, `jaxclass.ppo.optimizer`).
 """
 
 from __future__ import annotations
@@ -17,18 +18,15 @@ from typing import Callable
 import chex
 import jax
 import jax.numpy as jnp
-import optax
 
 from jaxclass.ppo import distribution as dist
 from jaxclass.ppo.batch_apply import batch_apply
+from jaxclass.ppo.collect import EPISODE_KEYS, bootstrap_gae, collect, episode_means, flatten  # noqa: F401
 from jaxclass.ppo.config import PPOConfig
-from jaxclass.ppo.gae import gae
 from jaxclass.ppo.kl_coef import update_kl_coef
 from jaxclass.ppo.loss import Batch, ppo_loss
-from jaxclass.ppo.sharding import local_key, pmean, pmean_flat, psum, rollout_keys
-
-EPISODE_KEYS = ("episode_return", "episode_length", "classified_fraction", "num_misclassified")
-
+from jaxclass.ppo.optimizer import learning_rate, make_optimizer, minibatch_epochs  # noqa: F401
+from jaxclass.ppo.sharding import local_key, pmean
 
 @chex.dataclass
 class TrainState:
@@ -40,65 +38,6 @@ class TrainState:
     kl_coef: chex.Array  # ()
     update: chex.Array  # () int32, updates done (all phases)
     env_steps: chex.Array  # () int32 environment steps done in this program (the driver counts the total)
-
-
-def bootstrap_gae(traj: dict, last_value, config: PPOConfig):
-    """(advantages, value targets) of a rollout (time-major `reward`, `value`, `term`, `trunc`,
-    `final_value`): the next value is the following step's, the value of the final observation
-    where the episode was truncated, and `last_value` after the last step."""
-    next_values = jnp.concatenate([traj["value"][1:], last_value[None]], axis=0)
-    next_values = jnp.where(traj["trunc"], traj["final_value"], next_values)
-    return gae(traj["reward"], traj["value"], next_values, traj["term"], traj["trunc"], config.gamma,
-               config.gae_lambda)
-
-
-def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer, config: PPOConfig,
-                     axis_name: str | None = None, num_shards: int = 1):
-    """`config.num_epochs` passes over `batch` (leading axis num_envs * rollout_steps), each in
-    `num_minibatches` shuffled minibatches of `minibatch_size`: gradient of `loss_fn(params,
-    minibatch) -> (loss, aux)`, optimiser step. Returns ((params, opt_state), aux stacked
-    (epochs, minibatches)) with the gradient's global norm added to aux.
-
-    Data-parallel (`axis_name`, `num_shards` devices): `batch` is this device's share, each
-    minibatch takes `minibatch_size / num_shards` of it, and the gradient is averaged over the
-    devices before the (identical) optimiser step."""
-    nb, mb = config.num_minibatches, config.minibatch_size // num_shards
-    num_samples = config.steps_per_update // num_shards
-
-    def epoch(carry, k):
-        idx = jax.random.permutation(k, num_samples)[: nb * mb].reshape(nb, mb)
-
-        def minibatch(carry, i):
-            params, opt_state = carry
-            b = jax.tree_util.tree_map(lambda x: x[i], batch)
-            grads, aux = jax.grad(loss_fn, has_aux=True)(params, b)
-            grads = pmean_flat(grads, axis_name)
-            updates, opt_state = optimizer.update(grads, opt_state, params)
-            aux["grad_norm"] = jnp.sqrt(sum(jnp.sum(jnp.square(g)) for g in jax.tree_util.tree_leaves(grads)))
-            return (optax.apply_updates(params, updates), opt_state), aux
-
-        return jax.lax.scan(minibatch, carry, idx)
-
-    return jax.lax.scan(epoch, (params, opt_state), jax.random.split(key, config.num_epochs))
-
-
-def learning_rate(config: PPOConfig):
-    """The PPO learning rate: a float, or a schedule over optimiser steps (minibatches) that goes from
-    `learning_rate` to `lr_end_factor * learning_rate` over all PPO phases (`PPOConfig.ppo_updates`
-    updates of `num_epochs * num_minibatches` steps each) and stays there. A distillation stage
-    before PPO has its own optimiser and does not count."""
-    lr0, steps = config.learning_rate, config.ppo_updates * config.num_epochs * config.num_minibatches
-    if config.lr_schedule == "linear":
-        return optax.linear_schedule(lr0, lr0 * config.lr_end_factor, steps)
-    if config.lr_schedule == "cosine":
-        return optax.cosine_decay_schedule(lr0, steps, alpha=config.lr_end_factor)
-    return lr0
-
-
-def make_optimizer(config: PPOConfig) -> optax.GradientTransformation:
-    """Global-norm clipping, then Adam (a constant learning rate keeps the state of earlier releases,
-    so their checkpoints resume)."""
-    return optax.chain(optax.clip_by_global_norm(config.max_grad_norm), optax.adam(learning_rate(config), eps=1e-5))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -148,35 +87,19 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                           kl_coef=jnp.float32(config.kl_coef_init if kl_coef is None else kl_coef),
                           update=jnp.int32(update), env_steps=jnp.int32(env_steps))
 
-    def rollout(ts: TrainState):
-        def body(carry, _):
-            env_state, obs, key = carry
-            key, k_act, k_env = jax.random.split(key, 3)
-            mean, log_std, value = v_apply(ts.params, obs.features, obs.mask)
-            action = dist.sample(k_act, mean, log_std)
-            obs2, env_state2, reward, term, trunc, info = step_batch(
-                jax.random.split(k_env, n), env_state, jnp.clip(action, -1.0, 1.0), env_params)
-            final = info["final_obs"]
-            final_value = jax.lax.cond(jnp.any(trunc), lambda: v_apply(ts.params, final.features, final.mask)[2],
-                                       lambda: jnp.zeros_like(value))
-            done = (term | trunc).astype(jnp.float32)
-            episode = {k: jnp.sum(done * info[k]) for k in EPISODE_KEYS if k in info}
-            episode["episodes"] = jnp.sum(done)
-            out = dict(features=obs.features, mask=obs.mask, action=action, log_prob=dist.log_prob(action, mean, log_std),
-                       mean=mean, log_std=log_std, value=value, reward=reward, term=term, trunc=trunc,
-                       final_value=final_value)
-            return (env_state2, obs2, key), (out, episode)
+    def act(k_act, obs, env_state, mean, log_std, carry):  # PPO: a sample of the policy's Gaussian
+        action = dist.sample(k_act[0], mean, log_std)
+        return action, dict(action=action, log_prob=dist.log_prob(action, mean, log_std), mean=mean,
+                            log_std=log_std), carry
 
-        key0, next_key = rollout_keys(ts.key, axis_name)
-        (env_state, obs, key), (traj, episode) = jax.lax.scan(body, (ts.env_state, ts.obs, key0), None, length=t_len)
-        adv, target = bootstrap_gae(traj, v_apply(ts.params, obs.features, obs.mask)[2], config)
-        episode = psum(jax.tree_util.tree_map(jnp.sum, episode), axis_name)
-        return ts.replace(env_state=env_state, obs=obs, key=key if next_key is None else next_key), traj, adv, \
-            target, episode
+    def rollout(ts: TrainState):
+        r = collect(ts.params, ts.env_state, ts.obs, ts.key, (), v_apply=v_apply, act=act, num_act_keys=1,
+                    step_batch=step_batch, env_params=env_params, n=n, t_len=t_len, config=config, axis_name=axis_name)
+        return ts.replace(env_state=r.env_state, obs=r.obs, key=r.key), r.traj, r.advantages, r.targets, r.episode
 
     def update(ts: TrainState):
         ts, traj, adv, target, episode = rollout(ts)
-        flat = lambda x: x.reshape((n * t_len,) + x.shape[2:])
+        flat = lambda x: flatten(x, n, t_len)
         batch = Batch(features=flat(traj["features"]), mask=flat(traj["mask"]), action=flat(traj["action"]),
                       log_prob=flat(traj["log_prob"]), old_mean=flat(traj["mean"]), old_log_std=flat(traj["log_std"]),
                       advantage=flat(adv), target=flat(target))
@@ -193,11 +116,7 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                        learning_rate=jnp.float32(lr(steps_done) if callable(lr) else lr),
                        **pmean(dict(reward_mean=jnp.mean(traj["reward"]), value_mean=jnp.mean(traj["value"]),
                                     action_std=jnp.mean(jnp.exp(traj["log_std"]))), axis_name))
-        episodes = jnp.maximum(episode["episodes"], 1.0)
-        metrics["episodes"] = episode["episodes"]
-        for k in EPISODE_KEYS:
-            if k in episode:  # NaN when no episode ended during this rollout
-                metrics[k] = jnp.where(episode["episodes"] > 0, episode[k] / episodes, jnp.nan)
+        metrics.update(episode_means(episode))
         new = ts.replace(params=params, opt_state=opt_state, key=key,
                          kl_coef=update_kl_coef(ts.kl_coef, kl_last_epoch, config.kl_target),
                          update=ts.update + 1, env_steps=ts.env_steps + config.steps_per_update)
