@@ -25,7 +25,7 @@ import jax
 import jax.numpy as jnp
 
 from jaxclass.sim.camera import camera_axes, camera_centre, project
-from jaxclass.sim.occlusion import _hits
+from jaxclass.sim.occlusion import segment_hits_cylinder_xyz
 from jaxclass.sim.params import EnvParams
 
 PLATE = 0.2  # grey of the targets' bodies (ink is 1, background 0)
@@ -116,7 +116,7 @@ def render_crops(drone_pos, drone_yaw, target_pos, target_heading, digit_images,
     value = jnp.where(on_plate, PLATE + (1.0 - PLATE) * ink * facing, 0.0)
     # per-pixel occlusion: the segment camera -> plate point against every other active cylinder
     seg = [hx - cam[0], hy - cam[1], hz - cam[2]]
-    blocked = _hits(cam[0], cam[1], cam[2], seg[0][..., None], seg[1][..., None], seg[2][..., None],
+    blocked = segment_hits_cylinder_xyz(cam[0], cam[1], cam[2], seg[0][..., None], seg[1][..., None], seg[2][..., None],
                     blockers[None, None, None, :, 0], blockers[None, None, None, :, 1], r, height)
     others = active[None, :] & (jnp.arange(m)[None, :] != subjects[:, None])  # (K, M): [subject, blocker]
     blocked = jnp.any(blocked & others[:, None, None, :], axis=-1) & on_plate

@@ -21,8 +21,10 @@ import jax.numpy as jnp
 from jaxclass.files import ArtifactError
 from jaxclass.perception.cnn import cnn_logits, load_cnn
 from jaxclass.perception.crop import render_crops
-from jaxclass.perception.digits import test_images
+from jaxclass.perception.digits import NUM_DIGITS, test_images
+from jaxclass.sim.observation_model import ClassifierInput, ObservationModel, register
 from jaxclass.sim.params import EnvParams
+from jaxclass.validate import check_int
 
 
 @functools.lru_cache(maxsize=4)
@@ -100,3 +102,23 @@ def classify_cnn(drone_pos, drone_yaw, target_pos, target_heading, target_class,
     detected = candidate[subjects] & (info["plate_visible"] > 0)
     reading, detected = reading_from_probs(cnn_probs(crops, params), detected, c, params.cnn_reading)
     return (jnp.full((m, c), 1.0 / c).at[subjects].set(reading), jnp.zeros(m, bool).at[subjects].set(detected))
+
+
+def classify_frame(x: ClassifierInput, params: EnvParams):
+    """The CNN as a `jaxclass.sim.observation_model.ObservationModel`: `classify_cnn` of one frame,
+    detected where the plate's centre is in the image with area >= B_a."""
+    trap = x.trapezoid
+    return classify_cnn(x.drone_pos, x.drone_yaw, x.target_pos, x.target_heading, x.target_class, x.target_image,
+                        x.active, x.pixel_noise, trap.in_view & (trap.area >= params.min_area_px), params)
+
+
+def check_cnn_params(params: EnvParams) -> None:
+    """Settings the CNN cannot read: a pose library beside it, more classes than digits."""
+    if params.pose_library:
+        raise ValueError("EnvParams.pose_library must be '' with observation_model='cnn' (the library "
+                         "approximates a model; choose one)")
+    check_int(params, "num_classes", 2, NUM_DIGITS)
+
+
+CNN = register(ObservationModel("cnn", classify_frame, check_params=check_cnn_params, check_files=check_cnn,
+                                pixel_noise=True))

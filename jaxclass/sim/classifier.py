@@ -18,10 +18,12 @@ import chex
 import jax
 import jax.numpy as jnp
 
+from jaxclass.files import ArtifactError
+from jaxclass.sim import observation_model
 from jaxclass.sim.camera import camera_centre, in_image, project
+from jaxclass.sim.observation_model import ClassifierInput, ObservationModel
 from jaxclass.sim.occlusion import line_of_sight
 from jaxclass.sim.params import EnvParams
-from jaxclass.files import ArtifactError
 from jaxclass.sim.pose_library import classify_library, load_library
 
 
@@ -104,10 +106,7 @@ def check_observation_files(params: EnvParams) -> None:
         if lib["probs"].shape[-1] != params.num_classes:
             raise ArtifactError(f"EnvParams.pose_library {params.pose_library} has {lib['probs'].shape[-1]} classes, "
                                 f"num_classes is {params.num_classes}")
-    if params.observation_model == "cnn":
-        from jaxclass.perception.reading import check_cnn
-
-        check_cnn(params)
+    observation_model.get(params.observation_model).check_files(params)
 
 
 def classify(
@@ -127,20 +126,26 @@ def classify(
     `error_rate` (`jaxclass.sim.env.StepNoise`)."""
     if params.pose_library:
         return classify_library(drone_pos, drone_yaw, target_pos, target_heading, target_class, active, params)
-    c = params.num_classes
     trap = project_trapezoids(drone_pos, drone_yaw, target_pos, target_heading, params)
-    if params.observation_model == "cnn":  # the camera's crops read by the CNN (jaxclass.perception)
-        from jaxclass.perception.reading import classify_cnn
+    image = jnp.zeros_like(target_class) if target_image is None else target_image
+    inputs = ClassifierInput(drone_pos, drone_yaw, target_pos, target_heading, target_class, image, active, wrong_u,
+                             pixel_noise, trap)
+    return observation_model.get(params.observation_model).classify(inputs, params)
 
-        image = jnp.zeros_like(target_class) if target_image is None else target_image
-        return classify_cnn(drone_pos, drone_yaw, target_pos, target_heading, target_class, image, active,
-                            pixel_noise, trap.in_view & (trap.area >= params.min_area_px), params)
-    visible = line_of_sight(camera_centre(drone_pos, params), target_pos, active, params)
-    detected = active & trap.in_view & trap.facing & visible & (trap.area >= params.min_area_px)
+
+def classify_synthetic(x: ClassifierInput, params: EnvParams) -> tuple[jnp.ndarray, jnp.ndarray]:
+    """The paper's synthetic model (module docstring): the trapezoid's evidence on the true class,
+    or with probability `error_rate` on a wrong one."""
+    c, trap = params.num_classes, x.trapezoid
+    visible = line_of_sight(camera_centre(x.drone_pos, params), x.target_pos, x.active, params)
+    detected = x.active & trap.in_view & trap.facing & visible & (trap.area >= params.min_area_px)
     p_top = 1.0 / c + (params.p_max - 1.0 / c) * evidence(trap, params)
-    wrong = wrong_u < params.error_rate
-    read_class = jnp.where(wrong, (target_class + wrong_class_offset(wrong_u, params)) % c, target_class)
+    wrong = x.wrong_u < params.error_rate
+    read_class = jnp.where(wrong, (x.target_class + wrong_class_offset(x.wrong_u, params)) % c, x.target_class)
     onehot = jax.nn.one_hot(read_class, c)
     probs = onehot * p_top[:, None] + (1.0 - onehot) * ((1.0 - p_top) / (c - 1))[:, None]
     probs = jnp.where(detected[:, None], probs, 1.0 / c)
     return probs, detected
+
+
+SYNTHETIC = observation_model.register(ObservationModel("synthetic", classify_synthetic))

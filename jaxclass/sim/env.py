@@ -12,6 +12,7 @@ import chex
 import jax
 import jax.numpy as jnp
 
+from jaxclass.sim import observation_model
 from jaxclass.sim.classifier import classify
 from jaxclass.sim.fusion import FUSION_FIELDS, fuse_readings, newly_classified, view_of
 from jaxclass.sim.drone import (
@@ -47,7 +48,7 @@ def draw_noise(key: jax.Array, params: EnvParams) -> StepNoise:
     u = jax.random.uniform(key, (m,))
     goal_u = jax.random.uniform(jax.random.fold_in(key, 1), (m, 2)) if params.has_goals else None
     pixel = None
-    if params.observation_model == "cnn":
+    if observation_model.get(params.observation_model).pixel_noise:  # the CNN's sensor noise
         pixel = jax.random.normal(jax.random.fold_in(key, 2), (m, params.crop_px, params.crop_px))
     return StepNoise(wrong_u=u, goal_u=goal_u, pixel=pixel)
 

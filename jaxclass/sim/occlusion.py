@@ -20,14 +20,14 @@ def segment_hits_cylinder(
     0 <= z <= height. Both conditions give an interval of s; the segment hits if the intervals
     and [0, 1] overlap. Inputs broadcast against each other.
     """
-    return _hits(
+    return segment_hits_cylinder_xyz(
         start[..., 0], start[..., 1], start[..., 2],
         end[..., 0] - start[..., 0], end[..., 1] - start[..., 1], end[..., 2] - start[..., 2],
         axis_xy[..., 0], axis_xy[..., 1], radius, height,
     )
 
 
-def _hits(x0, y0, z0, dx, dy, dz, cx, cy, radius, height):
+def segment_hits_cylinder_xyz(x0, y0, z0, dx, dy, dz, cx, cy, radius, height):
     """`segment_hits_cylinder` on separate components (they vectorise better on the CPU)."""
     fx, fy = x0 - cx, y0 - cy
     a = dx * dx + dy * dy
@@ -61,7 +61,7 @@ def line_of_sight(
     """
     m = target_pos.shape[0]
     tx, ty = target_pos[:, 0], target_pos[:, 1]
-    hit = _hits(
+    hit = segment_hits_cylinder_xyz(
         camera[0], camera[1], camera[2],
         (tx - camera[0])[:, None], (ty - camera[1])[:, None], 0.5 * params.target_height - camera[2],
         tx[None, :], ty[None, :], params.target_radius, params.target_height,

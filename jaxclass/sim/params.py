@@ -16,15 +16,14 @@ from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass import settings
 from jaxclass.features import NUM_FEATURES
 from jaxclass.validate import check_choice, check_float, check_int
+from jaxclass.sim import observation_model
 from jaxclass.sim.goal_walkers import GoalWalkerParams
 from jaxclass.sim.social_forces import SocialForceParams
 
 DRONE_MODELS = ("first_order", "quadrotor")
 DYNAMICS = ("constant_velocity", "social_forces", "goal_walkers")
-OBSERVATION_MODELS = ("synthetic", "cnn")
 FUSIONS = ("conflation", "novel_view")  # jaxclass.sim.fusion
 FUSION_POOLS = ("product", "mean", "best")  # jaxclass.sim.fusion.pool
-NUM_DIGITS = 10  # classes the CNN observation model reads (jaxclass.perception)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -164,12 +163,8 @@ class EnvParams:
         check_float(self, "error_rate", 0.0, 1.0)
         check_float(self, "outside_penalty", 0.0, 1.0)
         check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
-        check_choice(self, "observation_model", OBSERVATION_MODELS)
-        if self.observation_model == "cnn":
-            if self.pose_library:
-                raise ValueError("EnvParams.pose_library must be '' with observation_model='cnn' (the library "
-                                 "approximates a model; choose one)")
-            check_int(self, "num_classes", 2, NUM_DIGITS)
+        # a registered plug-in (jaxclass.sim.observation_model): "synthetic", "cnn" (jaxclass.perception), ...
+        observation_model.get(self.observation_model).check_params(self)
         check_int(self, "crop_px", 4, 128)
         check_int(self, "cnn_max_reads", 1, 1000)
         check_float(self, "cnn_temperature", 0.0, 1000.0, open_lo=True)

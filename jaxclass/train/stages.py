@@ -4,8 +4,9 @@
 Each stage starts its learners and episodes from its own keys, `fold_in(PRNGKey(seed), tag)`
 split over the seeds. The tags are those every recorded run used, so the shipped policies'
 commands reproduce exactly: PPO phase i has tag i, distillation `DISTILL_KEY_TAG` = 999 (the
-earlier code's checkpoint index -1 offset by 1000, a value no phase list reaches). A checkpoint records its stage as `Stage.checkpoint_index` (-1 for
-distillation, the phase index otherwise), as it always has.
+earlier code's checkpoint index -1 offset by 1000, a value no phase list reaches). A checkpoint
+records its stage as `Stage.checkpoint_index` (-1 for distillation, the phase index otherwise),
+as it always has.
 """
 
 from __future__ import annotations
