@@ -32,7 +32,7 @@ def test_attention_policy_beats_random_after_a_short_run():
     params = ts.params
 
     def learned(key, obs, state, p):
-        mean, log_std, _ = apply(params, obs.features, obs.mask)
+        mean, log_std, _ = net.apply(params, obs.features, obs.mask)
         return jnp.clip(mean + jnp.exp(log_std) * jax.random.normal(key, (3,)), -1.0, 1.0)
 
     eval_params = EnvParams(min_targets=1, max_targets=1)
