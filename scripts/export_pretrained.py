@@ -1,7 +1,8 @@
 """Ship a trained run with the package: `python scripts/export_pretrained.py RUN_DIR [RUN_DIR ...] NAME --note "..."`.
 
-Writes jaxclass/pretrained/NAME.npz (parameters, leading axis = seed) and NAME.json (network,
-PPOConfig, steps, training wall time summed over its updates, machine, the last updates' metrics
+Writes jaxclass/pretrained/NAME.npz (a policy file in the run folder's format: parameters, leading
+axis = seed, network config and environment in its header) and NAME.json, its card (network,
+TrainConfig, steps, training wall time summed over its updates, machine, the last updates' metrics
 and the free-text note: how it was trained, e.g. alongside which other runs).
 """
 
@@ -17,9 +18,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from benchmarks.machine import describe  # noqa: E402
-from jaxclass import files, pretrained  # noqa: E402
+from jaxclass import files, nets, pretrained  # noqa: E402
 from jaxclass.files import ArtifactError  # noqa: E402
-from jaxclass.policies import load_policy  # noqa: E402
+from jaxclass.policies import load_policy, save_policy  # noqa: E402
+from jaxclass.sim import EnvParams  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -85,7 +87,13 @@ def main(argv=None) -> int:
             # learning curve (the first run), one row per update: env steps, mean return and classified
             # fraction of the episodes that ended in it (None where none did)
             "curve": [[r["total_env_steps"], r.get("episode_return"), r.get("classified_fraction")] for r in rows]}
-    pretrained.save(args.name, saved[0]["network"], params, meta)
+    # the policy file's header: the network config and environment of the card's config (a run-folder
+    # warm start blanked, the pose library as recorded above), as `load_shipped` rebuilds them
+    network = saved[0]["network"]
+    network_config = nets.config_from_dict(network, config.get("network_config"))
+    env = EnvParams.from_dict(config.get("env", {})).replace(randomize_beliefs=False)
+    pretrained.save(args.name, lambda path: save_policy(path, network, saved[0]["obs_dim"], params, network_config, env),
+                    dict(meta, network=network))
     size = os.path.getsize(pretrained.HERE / f"{args.name}.npz")
     print(f"wrote jaxclass/pretrained/{args.name}.npz ({size / 1024:.0f} KiB) and .json: {saved[0]['network']}, "
           f"{config['num_seeds']} seed(s), {meta['env_steps']:,} steps, {max(walls) / 60:.1f} min")

@@ -23,26 +23,59 @@ THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "deepsets_distill": 95.0, "ls
 EPISODES = EnvParams(min_targets=5, max_targets=5)
 
 
-def test_save_load_round_trip(tmp_path):
-    init, apply = nets.make("deepsets")
+def _deepsets_file(tmp_path, params, env=None):
+    from jaxclass.policies import save_policy
+
+    pretrained.save("x", lambda path: save_policy(path, "deepsets", NUM_FEATURES, params, None, env),
+                    {"network": "deepsets", "obs_dim": NUM_FEATURES, "note": "test"}, tmp_path)
+
+
+def test_save_load_round_trip_in_the_run_folders_format(tmp_path):
+    from jaxclass.policies import load_policy
+
+    init, _ = nets.make("deepsets")
     params = jax.tree_util.tree_map(lambda x: np.stack([x, x + 1]), init(jax.random.PRNGKey(0), NUM_FEATURES))
-    pretrained.save("x", "deepsets", params, {"obs_dim": NUM_FEATURES, "note": "test"}, tmp_path)
+    _deepsets_file(tmp_path, params, EnvParams(num_classes=3))
     network, loaded, meta = pretrained.load("x", tmp_path)
     assert network == "deepsets" and meta["note"] == "test"
     jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
     assert not list(tmp_path.glob(".*tmp"))
+    assert pretrained.is_policy_file(tmp_path / "x.npz")
+    same = load_policy(tmp_path / "x.npz")  # one format: the run folder's loader reads a shipped file
+    assert same.network == "deepsets" and same.env.num_classes == 3
+    jax.tree_util.tree_map(np.testing.assert_array_equal, same.params, params)
 
 
-def test_load_refuses_parameters_of_another_shape(tmp_path):
+def test_the_earlier_shipped_format_still_loads_and_is_checked(tmp_path):
+    """One array per tree path (keystr) and the network only in the card, as shipped before."""
     init, _ = nets.make("deepsets")
     params = jax.tree_util.tree_map(lambda x: x[None], init(jax.random.PRNGKey(0), NUM_FEATURES))
-    pretrained.save("x", "deepsets", params, {"obs_dim": 9}, tmp_path)
-    meta = json.loads((tmp_path / "x.json").read_text())
-    (tmp_path / "x.json").write_text(json.dumps(dict(meta, obs_dim=7)))
+    flat = {jax.tree_util.keystr(p): np.asarray(x) for p, x in jax.tree_util.tree_flatten_with_path(params)[0]}
+    np.savez_compressed(tmp_path / "x.npz", **flat)
+    (tmp_path / "x.json").write_text(json.dumps({"network": "deepsets", "obs_dim": NUM_FEATURES}))
+    assert not pretrained.is_policy_file(tmp_path / "x.npz")
+    network, loaded, _ = pretrained.load("x", tmp_path)
+    assert network == "deepsets"
+    jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
+    (tmp_path / "x.json").write_text(json.dumps({"network": "deepsets", "obs_dim": 7}))
     with pytest.raises(ValueError, match="has shape"):
         pretrained.load("x", tmp_path)
     with pytest.raises(FileNotFoundError, match="no shipped policy 'nosuch'"):
         pretrained.load("nosuch", tmp_path)
+
+
+def test_load_refuses_parameters_of_another_network(tmp_path):
+    from jaxclass.files import ArtifactError
+
+    init, _ = nets.make("deepsets")
+    params = jax.tree_util.tree_map(lambda x: x[None], init(jax.random.PRNGKey(0), NUM_FEATURES))
+    _deepsets_file(tmp_path, params)
+    from jaxclass.policies import save_policy
+
+    lstm = jax.tree_util.tree_map(lambda x: x[None], nets.make("lstm").init(jax.random.PRNGKey(0), NUM_FEATURES))
+    save_policy(tmp_path / "x.npz", "deepsets", NUM_FEATURES, lstm)  # deepsets named, lstm's parameters
+    with pytest.raises(ArtifactError):
+        pretrained.load("x", tmp_path)
 
 
 def test_every_shipped_policy_has_a_threshold():

@@ -142,9 +142,16 @@ def load_policy(path) -> TrainedPolicy:
 
 def load_shipped(name: str) -> TrainedPolicy:
     """A shipped policy (`jaxclass.pretrained`) as a `TrainedPolicy`: network config and
-    environment from its recorded training config (defaults where it records none)."""
-    network, params, meta = pretrained.load(name)
-    config = meta.get("config", {}) if isinstance(meta.get("config"), dict) else {}
-    network_config, env = rebuild({"network": network, "network_config": config.get("network_config"),
-                                   "env": config.get("env")}, f"shipped policy {name!r}")
-    return TrainedPolicy(network, network_config, params, None if env is None else env.replace(randomize_beliefs=False))
+    environment from its policy file's header (files of the earlier shipped format: from the
+    training config on its card, defaults where it records none)."""
+    path = pretrained.policy_path(name)
+    if pretrained.is_policy_file(path):
+        trained = load_policy(path)
+    else:
+        network, params, meta = pretrained.load(name)
+        config = meta.get("config", {}) if isinstance(meta.get("config"), dict) else {}
+        network_config, env = rebuild({"network": network, "network_config": config.get("network_config"),
+                                       "env": config.get("env")}, f"shipped policy {name!r}")
+        trained = TrainedPolicy(network, network_config, params, env)
+    env = None if trained.env is None else trained.env.replace(randomize_beliefs=False)
+    return TrainedPolicy(trained.network, trained.network_config, trained.params, env)
