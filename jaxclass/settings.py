@@ -1,7 +1,8 @@
 """Frozen settings dataclasses to and from JSON-ready dicts, and `field=value` assignments.
 
 One way to save and rebuild every settings class (`EnvParams` with its nested social-force,
-walker, quadrotor and MPC settings, the network configs, `TrainConfig`), so that a run folder's
+walker, quadrotor and MPC settings, the network configs, `PPOConfig` with its tuple of phases,
+`TrainConfig`), so that a run folder's
 config.json and a policy file's header rebuild exactly the settings a run used. The command
 lines' `--env dynamics=social_forces` and `--net num_heads=8` go through `assign`. The bottom
 layer: it imports nothing from jaxclass.
@@ -27,8 +28,9 @@ def to_dict(obj) -> dict:
 
 def from_dict(cls, data, where: str | None = None):
     """`cls` built from `data` (a `to_dict` result, possibly with fields left out: those keep
-    their defaults). Nested settings fields are rebuilt by the type of their default; lists
-    become tuples. Unknown fields raise a ValueError naming them and the known ones."""
+    their defaults). Nested settings fields, and the items of a tuple of settings
+    (`PPOConfig.phases`), are rebuilt by the type of their default; other lists become tuples.
+    Unknown fields raise a ValueError naming them and the known ones."""
     where = where or cls.__name__
     if isinstance(data, cls):
         return data
@@ -43,11 +45,21 @@ def from_dict(cls, data, where: str | None = None):
         default = _default(fields[name])
         if dataclasses.is_dataclass(default) and not isinstance(default, type):
             kwargs[name] = from_dict(type(default), value, f"{where}.{name}")
+        elif isinstance(value, (list, tuple)) and _dataclass_items(default):  # e.g. PPOConfig.phases
+            kwargs[name] = tuple(from_dict(type(default[0]), v, f"{where}.{name}[{i}]")
+                                 for i, v in enumerate(value))
         elif isinstance(value, list):
             kwargs[name] = tuple(_tuple_item(v) for v in value)
         else:
             kwargs[name] = value
     return cls(**kwargs)
+
+
+def _dataclass_items(default) -> bool:
+    """Whether a field's default is a non-empty tuple of settings dataclasses (its items are rebuilt
+    as that class)."""
+    return isinstance(default, tuple) and bool(default) and all(
+        dataclasses.is_dataclass(x) and not isinstance(x, type) for x in default)
 
 
 def _tuple_item(v):

@@ -121,3 +121,18 @@ def test_every_env_field_is_settable_from_text():
         text = str(v).lower() if isinstance(v, bool) else repr(v) if isinstance(v, float) and not math.isfinite(v) \
             else str(v)
         assert getattr(settings.assign(env, f"{f.name}={text}", "--env"), f.name) == v, f.name
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_ppo_configs_round_trip_through_the_one_settings_path(name):
+    """PPOConfig (its tuple of Phase dataclasses included) goes through `jaxclass.settings` like
+    every other settings class."""
+    config = PRESETS[name]
+    data = json.loads(json.dumps(config.to_dict()))
+    assert data == settings.to_dict(config) and isinstance(data["phases"][0], dict)
+    back = PPOConfig.from_dict(data)
+    assert back == config and all(isinstance(p, Phase) for p in back.phases)
+    with pytest.raises(ValueError, match=r"Phase.min_targets must be in \[1, max_targets=2\]"):
+        PPOConfig.from_dict(dict(data, phases=[{"steps": 10, "min_targets": 3, "max_targets": 2}]))
+    with pytest.raises(ValueError, match=r"unknown PPOConfig.phases\[0\] field\(s\) \['targets'\]"):
+        PPOConfig.from_dict(dict(data, phases=[{"steps": 10, "targets": 3}]))

@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from jaxclass import settings
 from jaxclass.validate import check_choice, check_float, check_int
 
 LR_SCHEDULES = ("constant", "linear", "cosine")
@@ -114,20 +115,14 @@ class PPOConfig:
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict:
-        d = dataclasses.asdict(self)
-        d["phases"] = [dataclasses.asdict(p) for p in self.phases]
-        return d
+        """Every field, the phases as a list of dicts (`jaxclass.settings.to_dict`)."""
+        return settings.to_dict(self)
 
     @classmethod
     def from_dict(cls, d: dict) -> "PPOConfig":
-        known = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(d) - known)
-        if unknown:
-            raise ValueError(f"unknown PPOConfig field(s) {unknown}; known: {sorted(known)}")
-        d = dict(d)
-        if "phases" in d:
-            d["phases"] = tuple(p if isinstance(p, Phase) else Phase(**p) for p in d["phases"])
-        return cls(**d)
+        """From a `to_dict` result (`jaxclass.settings.from_dict`: absent fields keep their
+        defaults, unknown ones raise naming them)."""
+        return settings.from_dict(cls, d)
 
 
 PRESETS = {
