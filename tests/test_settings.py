@@ -5,6 +5,8 @@ import dataclasses
 import json
 import math
 
+import jax
+import numpy as np
 import pytest
 
 from jaxclass import nets, settings
@@ -136,3 +138,22 @@ def test_ppo_configs_round_trip_through_the_one_settings_path(name):
         PPOConfig.from_dict(dict(data, phases=[{"steps": 10, "min_targets": 3, "max_targets": 2}]))
     with pytest.raises(ValueError, match=r"unknown PPOConfig.phases\[0\] field\(s\) \['targets'\]"):
         PPOConfig.from_dict(dict(data, phases=[{"steps": 10, "targets": 3}]))
+
+
+def test_files_of_todays_format_still_load():
+    """A run folder's config.json and a policy.npz as written on 2026-12-17 (tests/data/), so that a
+    change of the settings classes that stops reading them fails here."""
+    from pathlib import Path
+
+    from jaxclass.policies import load_policy
+
+    data = Path(__file__).parent / "data"
+    raw = json.loads((data / "config_2026-12-17.json").read_text())
+    config = TrainConfig.from_dict(raw)
+    assert config.network == "attention" and config.num_seeds == 1 and config.phases == (Phase(1015808, 5, 40),)
+    assert config.env.observation_model == "cnn" and config.env.fusion_pool == "mean"
+    assert config.network_config.init_from == "attention" and config.learning_rate == 1e-4
+    assert json.loads(json.dumps(config.to_dict())) == raw  # nothing dropped, nothing added
+    trained = load_policy(data / "policy_2026-12-17.npz")
+    assert trained.network == "deepsets" and trained.env.fusion_info_power == 4.0
+    assert np.shape(jax.tree_util.tree_leaves(trained.params)[0])[0] == 2  # two seeds
