@@ -89,7 +89,7 @@ def _params(out):
     return checkpoint.load(out / "checkpoint.npz", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
 
 
-def test_cli_distills_then_trains_and_resumes_exactly(tmp_path):
+def test_cli_distills_then_trains_and_resumes_exactly(tmp_path, monkeypatch):
     full = tmp_path / "full"
     lines = []
     train.run(TINY, full, log=lambda msg, **_: lines.append(msg))
@@ -104,6 +104,24 @@ def test_cli_distills_then_trains_and_resumes_exactly(tmp_path):
     assert checkpoint.read_meta(cut / "checkpoint.npz")["phase"] == -1
     train.run(TINY, cut, resume=True, log=lambda *a, **k: None)
     for x, y in zip(jax.tree_util.tree_leaves(_params(full)), jax.tree_util.tree_leaves(_params(cut))):
+        np.testing.assert_allclose(np.asarray(x), np.asarray(y), rtol=1e-6, atol=1e-7)
+
+    # Ctrl-C between the stages, while the PPO phase compiles: the distillation's last checkpoint
+    # stands (not the distilled state under the PPO phase's name) and the run resumes exactly
+    between, real = tmp_path / "between", train.compiled.build_stage
+
+    def interrupted(config, stage):
+        if not stage.is_distill:
+            raise KeyboardInterrupt
+        return real(config, stage)
+
+    monkeypatch.setattr(train.compiled, "build_stage", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        train.run(TINY, between, log=lambda *a, **k: None)
+    monkeypatch.setattr(train.compiled, "build_stage", real)
+    assert checkpoint.read_meta(between / "checkpoint.npz")["phase"] == -1
+    train.run(TINY, between, resume=True, log=lambda *a, **k: None)
+    for x, y in zip(jax.tree_util.tree_leaves(_params(full)), jax.tree_util.tree_leaves(_params(between))):
         np.testing.assert_allclose(np.asarray(x), np.asarray(y), rtol=1e-6, atol=1e-7)
 
 

@@ -38,6 +38,7 @@ class Progress:
     counters saved in every checkpoint's metadata: the stage's position in `stages_of(config)`,
     updates done in it, updates and env steps done in all."""
     state: object = None
+    state_pos: int = -1  # the stage `state` belongs to (behind `pos` while the next stage compiles)
     pos: int = 0
     update_in_stage: int = 0
     total_updates: int = 0
@@ -86,7 +87,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
     rate = _Rate(config.num_seeds)
     try:
         while prog.pos < len(plan):
-            prog.state = _enter_stage(config, plan, prog)
+            prog.state, prog.state_pos = _enter_stage(config, plan, prog), prog.pos
             stopped = _train_stage(config, plan[prog.pos], prog, out, main_process, log, save, rate, on_chunk, stop_at)
             if stopped:
                 log(f"stopped after {prog.total_updates - stop_at + stop_after} updates (--stop-after); "
@@ -94,8 +95,10 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
                 return {"stopped": True, "total_updates": prog.total_updates}
             prog.pos, prog.update_in_stage = prog.pos + 1, 0
     except KeyboardInterrupt:
-        if prog.state is not None and jax.process_count() == 1:  # several processes: the last chunk's checkpoint stands
-            save(prog.state, plan[min(prog.pos, len(plan) - 1)], prog)
+        # the state of the stage under way; between stages (or with several processes) the last
+        # chunk's checkpoint stands
+        if prog.state is not None and prog.state_pos == prog.pos and jax.process_count() == 1:
+            save(prog.state, plan[prog.pos], prog)
         log(f"\ninterrupted: checkpoint of update {prog.total_updates} kept in {out / CHECKPOINT}; "
             f"continue with --resume {out}")
         raise
@@ -104,7 +107,8 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
 
 def _resumed(config, out: Path, plan, main_process: bool, log):
     """The progress (and state) checkpointed in `out`; metrics.jsonl cut back to it."""
-    prog = Progress(pos=plan.index(stage_at(config, checkpoint.read_meta(out / CHECKPOINT)["phase"])))
+    pos = plan.index(stage_at(config, checkpoint.read_meta(out / CHECKPOINT)["phase"]))
+    prog = Progress(pos=pos, state_pos=pos)
     fresh, _, _ = compiled.build_stage(config, plan[prog.pos])
     template = jax.eval_shape(fresh, stage_keys(config, plan[prog.pos]))
     prog.state, meta = checkpoint.load(out / CHECKPOINT, template, added=ADDED_FIELDS)
