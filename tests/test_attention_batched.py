@@ -94,8 +94,8 @@ def test_bfloat16_products_stay_close_to_float32():
     cts = [jax.random.normal(k[2], (b, 3)), jax.random.normal(k[3], (b, 3)), jax.random.normal(k[4], (b,))]
     draws = (params, features, mask, cts)
     want_out, want = _outputs_and_grad(jax.vmap(_plain_apply(CONFIG), in_axes=(None, 0, 0)), *draws)
-    apply = nets.make("attention", dataclasses.replace(CONFIG, matmul_dtype="bfloat16"))[1]
-    got_out, got = _outputs_and_grad(apply.apply_batched, *draws)
+    net = nets.make("attention", dataclasses.replace(CONFIG, matmul_dtype="bfloat16"))
+    got_out, got = _outputs_and_grad(net.apply_batched, *draws)
 
     def rel(g, w):
         return float(np.linalg.norm(np.asarray(g) - w) / np.linalg.norm(w))
@@ -114,7 +114,7 @@ def test_bfloat16_products_stay_close_to_float32():
     assert min(v for n, v in grad_err.items() if n.endswith("['w']")) > 1e-4, grad_err
     # the per-observation policy (evaluation, acting) computes in float32 whatever the setting
     plain = jax.jit(jax.vmap(nets.make("attention", CONFIG).apply, in_axes=(None, 0, 0)))
-    for g, w in zip(jax.jit(jax.vmap(apply, in_axes=(None, 0, 0)))(params, features, mask),
+    for g, w in zip(jax.jit(jax.vmap(net.apply, in_axes=(None, 0, 0)))(params, features, mask),
                     plain(params, features, mask)):
         np.testing.assert_array_equal(g, w)
 
@@ -125,11 +125,11 @@ def test_matmul_dtype_must_be_a_known_precision():
 
 
 def test_batched_gradient_is_finite_with_no_real_target_anywhere():
-    init, apply = nets.make("attention")
-    params = init(jax.random.PRNGKey(0), NUM_FEATURES)
+    net = nets.make("attention")
+    params = net.init(jax.random.PRNGKey(0), NUM_FEATURES)
     features = jnp.full((3, 4, NUM_FEATURES), 1e3)
     mask = jnp.zeros((3, 4), bool)
-    g = jax.jit(jax.grad(lambda p: jnp.sum(apply.apply_batched(p, features, mask)[2])))(params)
+    g = jax.jit(jax.grad(lambda p: jnp.sum(net.apply_batched(p, features, mask)[2])))(params)
     g = jax.device_get(g)
     assert all(np.all(np.isfinite(x)) for x in jax.tree.leaves(g))
     # the value still depends on the PMA seed (the pooled vector is the seed), so it has a gradient
