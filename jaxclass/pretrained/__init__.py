@@ -69,12 +69,11 @@ def load(name: str, directory: Path = HERE) -> tuple[str, dict, dict]:
     from jaxclass.sim import EnvParams
 
     npz, meta = policy_path(name, directory), card(name, directory)
-    if is_policy_file(npz):
-        header = files.read_meta(npz)
-        network = header.get("network")
-        init, _ = nets.make(network, nets.config_from_dict(network, header.get("network_config")))
-        params, _ = files.load_tree(npz, init(jax.random.PRNGKey(0), header["obs_dim"]), leading_axis=True)
-        return network, params, dict(meta, network=network)
+    if is_policy_file(npz):  # the run folder's format: its one loader
+        from jaxclass.policies.networks import load_policy
+
+        trained = load_policy(npz)
+        return trained.network, trained.params, dict(meta, network=trained.network)
     try:  # the earlier shipped format
         config = meta.get("config") if isinstance(meta.get("config"), dict) else {}
         init, _ = nets.make(meta["network"], nets.config_from_dict(meta["network"], config.get("network_config")))

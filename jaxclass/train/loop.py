@@ -125,8 +125,13 @@ def _resumed(config, out: Path, plan, main_process: bool, log):
     return prog
 
 
+def planned_steps(config, plan) -> int:
+    """Env steps per seed that the stages in `plan` run (each stage rounds up to whole updates)."""
+    return sum(config.updates_in(s.phase) * config.steps_per_update for s in plan)
+
+
 def _log_start(config, out: Path, plan, log) -> None:
-    total = sum(config.updates_in(s.phase) * config.steps_per_update for s in plan)
+    total = planned_steps(config, plan)
     procs = f", {jax.process_count()} processes" if jax.process_count() > 1 else ""
     log(f"jaxclass.train: {config.network} policy, {config.num_seeds} seed(s), {total:,} env steps "
         f"in {len(config.phases)} phase(s){f' after distilling {config.teacher!r}' if config.distill_steps else ''}, "
@@ -170,7 +175,7 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
     Returns whether `stop_at` stopped it."""
     _, _, chunk = compiled.build_stage(config, stage)
     n_updates = config.updates_in(stage.phase)
-    total_planned = sum(config.updates_in(s.phase) * config.steps_per_update for s in stages_of(config))
+    total_planned = planned_steps(config, stages_of(config))
     while prog.update_in_stage < n_updates:
         t0 = time.perf_counter()
         new_ts, metrics = chunk(prog.state)
