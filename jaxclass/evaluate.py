@@ -29,6 +29,7 @@ import argparse
 import json
 import sys
 import time
+import zlib
 from pathlib import Path
 
 import jax
@@ -36,6 +37,7 @@ import numpy as np
 
 from jaxclass import settings
 from jaxclass.command_line import UsageError, add_episode_arguments, check_drones, drone_model
+from jaxclass.eval_report import GRID_KEYS, merge_results, results_tables, write_outputs  # noqa: F401 (public here)
 from jaxclass.files import ArtifactError
 from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
 from jaxclass.policies.sequential import Sequential
@@ -82,6 +84,17 @@ def _ints(text: str) -> list[int]:
     return vals
 
 
+CELL_KEYS = "content"  # results.json's record of how a cell's episodes are keyed (older files: by grid index)
+
+
+def cell_key(seed: int, dynamics: str, num_targets: int) -> jax.Array:
+    """The key of one cell's episodes, from its content (seed, dynamics, target count) and not its
+    place in the grid, so `--targets 10` and `--targets 5,10` fly the same 10-target episodes. The
+    dynamics' name enters by CRC-32 (stable across processes, unlike `hash`)."""
+    name_id = zlib.crc32(dynamics.encode()) & 0x7FFFFFFF
+    return jax.random.fold_in(jax.random.fold_in(jax.random.PRNGKey(seed), name_id), num_targets)
+
+
 def team_assignment(policy, assign: str = "auto") -> str:
     """How a team's copies of a one-drone policy share the targets (`jaxclass.rollout.assigned_views`):
     "auto" gives sequential methods (handcrafted, single-target networks: one target at a time)
@@ -100,7 +113,7 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
     copy of its policy per drone on the shared team belief (`team_assignment`)."""
     env = EnvParams() if env is None else env
     results = {"targets": targets, "dynamics": dynamics, "drone": drone, "episodes": episodes, "seed": seed,
-               "time_s": time_s, "methods": {}}
+               "time_s": time_s, "cell_keys": CELL_KEYS, "methods": {}}
     changed = {k: v for k, v in env.changed_fields().items()
                if k not in ("min_targets", "max_targets", "randomize_beliefs", "dynamics", "drone_model")}
     if changed:
@@ -113,7 +126,7 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
         except ValueError as err:
             raise UsageError(str(err))
         t_index = min(params.max_steps, int(round(time_s / params.dt))) - 1
-        key = jax.random.fold_in(jax.random.PRNGKey(seed), ci)
+        key = cell_key(seed, dyn, n)
         for name, seeds in policies.items():
             per_seed = []
             for pol in seeds:
@@ -142,103 +155,7 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
     return results
 
 
-GRID_KEYS = ("targets", "dynamics", "drone", "episodes", "seed", "time_s", "env")  # "env": absent = defaults
-
-
-def merge_results(parts: list[dict]) -> dict:
-    """One result from evaluations of different methods on the same grid (same episodes: equal
-    targets, dynamics, drone, environment, episodes, seed and time)."""
-    merged = {k: parts[0].get(k) for k in GRID_KEYS}
-    if merged["env"] is None:
-        merged.pop("env")
-    merged["methods"] = {}
-    for part in parts:
-        for k in GRID_KEYS:
-            if part.get(k) != parts[0].get(k):
-                raise UsageError(f"--merge: results differ in {k} ({part[k]!r} vs {merged[k]!r}): not the same episodes")
-        for name, cells in part["methods"].items():
-            if name in merged["methods"]:
-                raise UsageError(f"--merge: method {name!r} appears twice")
-            merged["methods"][name] = cells
-    return merged
-
-
-def results_tables(results: dict) -> list[str]:
-    """results.md's lines: per dynamics, % classified at t and % classified with the right label
-    at t (± standard error across episodes), with % misclassified at t and at the end (mean over
-    the cells)."""
-    t, targets = results["time_s"], results["targets"]
-    lines = [f"{results['episodes']} episodes per cell, {results['drone']} drone; ± standard error across episodes. "
-             f"Right = classified with the true label; wrong = classified with another label (final).", ""]
-    fmt = lambda c, k: f"{c[k]:.1f} ± {c[k + '_stderr']:.1f}" if k in c else "–"
-    mean_over = lambda cells, k: (f"{np.mean([cells[str(n)][k] for n in targets]):.2f}"
-                                  if all(k in cells[str(n)] for n in targets) else "–")
-    for dyn in results["dynamics"]:
-        for key, what in (("pct_classified_at_t", "classified"), ("pct_correct_at_t", "classified right")):
-            lines += [f"### {dyn}: % of targets {what} at {t:g} s", "",
-                      "| method | " + " | ".join(str(n) for n in targets) + f" | wrong at {t:g} s % | wrong at end % |",
-                      "|---" * (len(targets) + 3) + "|"]
-            for name, by_dyn in results["methods"].items():
-                cells = by_dyn[dyn]
-                row = [fmt(cells[str(n)], key) for n in targets]
-                lines.append(f"| {name} | " + " | ".join(row) + f" | {mean_over(cells, 'pct_misclassified_at_t')} | "
-                             f"{mean_over(cells, 'pct_misclassified')} |")
-            lines.append("")
-    return lines
-
-
-def write_outputs(results: dict, out: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "results.json").write_text(json.dumps(results, indent=1))
-    (out / "results.md").write_text("\n".join(results_tables(results)))
-    for key, label in (("pct_classified_at_t", "classified"), ("pct_correct_at_t", "classified right")):
-        if not all(key in c for by_dyn in results["methods"].values() for cells in by_dyn.values()
-                   for c in cells.values()):
-            continue  # a merged result from before the right-label metric
-        fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4),
-                                 squeeze=False, constrained_layout=True)
-        for ax, dyn in zip(axes[0], results["dynamics"]):
-            for name, by_dyn in results["methods"].items():
-                y = [by_dyn[dyn][str(n)][key] for n in results["targets"]]
-                e = [by_dyn[dyn][str(n)][key + "_stderr"] for n in results["targets"]]
-                ax.errorbar(results["targets"], y, yerr=e, marker="o", capsize=3, label=name)
-            ax.axvline(12, color="grey", ls=":", lw=1)  # the largest count seen in training (paper preset)
-            ax.set_title(dyn)
-            ax.set_xlabel("number of targets")
-            ax.set_ylabel(f"% {label} at {results['time_s']:g} s")
-            ax.set_ylim(0, 100)
-            ax.grid(alpha=0.3)
-        axes[0][0].legend()
-        fig.savefig(out / f"{key.replace('_at_t', '')}_vs_targets.png", dpi=100)
-        plt.close(fig)
-    n30 = 30 if 30 in results["targets"] else max(results["targets"])
-    for key, label, fname in (("observed_over_time", "unclassified targets observed simultaneously",
-                               "simultaneous_observations"),
-                              ("classified_over_time", "targets classified", "classification_speed"),
-                              ("correct_over_time", "targets classified right", "right_label_speed")):
-        if not all(key in by_dyn[dyn][str(n30)] for by_dyn in results["methods"].values() for dyn in results["dynamics"]):
-            continue
-        fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4),
-                                 squeeze=False, constrained_layout=True)
-        for ax, dyn in zip(axes[0], results["dynamics"]):
-            for name, by_dyn in results["methods"].items():
-                y = np.asarray(by_dyn[dyn][str(n30)][key])
-                ax.plot(np.arange(1, len(y) + 1) * results.get("env", {}).get("dt", EnvParams().dt), y, label=name)
-            ax.set_title(f"{dyn}, {n30} targets")
-            ax.set_xlabel("time (s)")
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-        axes[0][0].legend()
-        fig.savefig(out / f"{fname}_{n30}_targets.png", dpi=100)
-        plt.close(fig)
-
-
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m jaxclass.evaluate", description=__doc__.split("\n\n")[0])
     ap.add_argument("--policy", default="random,handcrafted", help="built-in names or run folders, comma-separated")
     ap.add_argument("--targets", default=DEFAULT_TARGETS)
@@ -254,56 +171,67 @@ def main(argv: list[str] | None = None) -> int:
                          "methods, every target for set policies)")
     ap.add_argument("--search", action="append", default=[], metavar="FIELD=VALUE",
                     help="a setting of --policy search (jaxclass.policies.search.Search), e.g. samples=32 (repeatable)")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--seed", type=int, default=0, help="episodes of a cell: keyed by (seed, dynamics, target count)")
     ap.add_argument("--time-s", type=float, default=75.0, help="time at which the classified share is read (s)")
     ap.add_argument("--out", type=Path, default=Path("eval"))
     ap.add_argument("--merge", help="instead of evaluating, merge the results.json of these output folders "
                                     "(comma-separated; same grid and seed) into --out")
-    args = ap.parse_args(argv)
-    if args.merge:
-        try:
-            parts = []
-            for d in [Path(d) for d in args.merge.split(",") if d]:
-                if not (d / "results.json").exists():
-                    raise UsageError(f"--merge: {d} has no results.json")
-                parts.append(json.loads((d / "results.json").read_text()))
-            results = merge_results(parts)
-        except UsageError as err:
-            ap.error(str(err))
-        write_outputs(results, args.out)
-        print(f"merged {len(parts)} results into {args.out}/results.json, results.md and figures")
-        return 0
+    return ap
+
+
+def _merged(folders: str) -> tuple[dict, int]:
+    """`--merge`: the results of these output folders as one (UsageError where they are not the same episodes)."""
+    parts = []
+    for d in [Path(d) for d in folders.split(",") if d]:
+        if not (d / "results.json").exists():
+            raise UsageError(f"--merge: {d} has no results.json")
+        parts.append(json.loads((d / "results.json").read_text()))
+    return merge_results(parts), len(parts)
+
+
+def _evaluated(args) -> dict:
+    """The evaluation the flags ask for (UsageError, PolicySpecError or ArtifactError on bad input)."""
+    if args.episodes < 1:
+        raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
+    if not 0 < args.time_s <= EnvParams().max_steps * EnvParams().dt:
+        raise UsageError(f"--time-s must be in (0, {EnvParams().max_steps * EnvParams().dt:g}], got {args.time_s}")
+    named = resolve_policies(args.policy, args.search)
+    if not named:
+        raise UsageError("--policy: give at least one policy")
+    targets = _ints(args.targets)
     try:
-        if args.episodes < 1:
-            raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
-        if not 0 < args.time_s <= EnvParams().max_steps * EnvParams().dt:
-            raise UsageError(f"--time-s must be in (0, {EnvParams().max_steps * EnvParams().dt:g}], got {args.time_s}")
-        named = resolve_policies(args.policy, args.search)
-        if not named:
-            raise UsageError("--policy: give at least one policy")
-        targets = _ints(args.targets)
-        try:
-            env, trained_env = command_line_env(named, args.env, args.observation_model, log=print)
-        except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
-            raise UsageError(str(err))
-        check_drones(args.drones)
-        if args.drones is not None:
-            env = env.replace(num_drones=args.drones)
-        dynamics = [d for d in (args.dynamics or (env.dynamics if trained_env else PAPER_DYNAMICS)).split(",") if d]
-        drone = drone_model(args.drone, env.drone_model)
-        for p in named:
-            if p.fixed_targets is not None and targets != [p.fixed_targets]:
-                raise UsageError(f"--policy: {p.name} is a flat network that reads exactly {p.fixed_targets} target "
-                                 f"slots; evaluate it with --targets {p.fixed_targets}")
-        changed = {k: v for k, v in env.changed_fields().items() if k not in ("min_targets", "max_targets")}
-        print(f"environment: {'defaults' if not changed else ', '.join(f'{k}={v!r}' for k, v in changed.items())}"
-              f"{' (recorded by the trained policy)' if trained_env else ''}; dynamics {','.join(dynamics)}; {drone} drone")
-        results = evaluate({p.name: p.policies for p in named}, targets, dynamics, drone, args.episodes, args.seed,
-                           args.time_s, env=env, assign=args.assign)
+        env, trained_env = command_line_env(named, args.env, args.observation_model, log=print)
+    except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
+        raise UsageError(str(err))
+    check_drones(args.drones)
+    if args.drones is not None:
+        env = env.replace(num_drones=args.drones)
+    dynamics = [d for d in (args.dynamics or (env.dynamics if trained_env else PAPER_DYNAMICS)).split(",") if d]
+    drone = drone_model(args.drone, env.drone_model)
+    for p in named:
+        if p.fixed_targets is not None and targets != [p.fixed_targets]:
+            raise UsageError(f"--policy: {p.name} is a flat network that reads exactly {p.fixed_targets} target "
+                             f"slots; evaluate it with --targets {p.fixed_targets}")
+    changed = {k: v for k, v in env.changed_fields().items() if k not in ("min_targets", "max_targets")}
+    print(f"environment: {'defaults' if not changed else ', '.join(f'{k}={v!r}' for k, v in changed.items())}"
+          f"{' (recorded by the trained policy)' if trained_env else ''}; dynamics {','.join(dynamics)}; {drone} drone")
+    return evaluate({p.name: p.policies for p in named}, targets, dynamics, drone, args.episodes, args.seed,
+                    args.time_s, env=env, assign=args.assign)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = _parser()
+    args = ap.parse_args(argv)
+    try:
+        if args.merge:
+            results, count = _merged(args.merge)
+        else:
+            results = _evaluated(args)
     except (UsageError, PolicySpecError, ArtifactError) as err:  # ArtifactError: a pose library or CNN weights file
         ap.error(str(err))
     write_outputs(results, args.out)
-    print(f"wrote {args.out}/results.json, results.md and figures")
+    print(f"merged {count} results into {args.out}/results.json, results.md and figures" if args.merge
+          else f"wrote {args.out}/results.json, results.md and figures")
     return 0
 
 

@@ -105,6 +105,34 @@ def core_shares(n: int, cores: list[int] | None = None) -> list[set[int]]:
     return [{cores[i % len(cores)]} for i in range(n)]
 
 
+def _first_failure(procs, logs) -> int | None:
+    """The exit code of the first child that failed (the others terminated, its log's tail printed:
+    they would wait for it in a collective forever), 0 once all succeeded, None while any runs."""
+    codes = [p.poll() for p in procs]
+    failed = [(i, c) for i, c in enumerate(codes) if c not in (None, 0)]
+    if not failed:
+        return 0 if all(c == 0 for c in codes) else None
+    i, code = failed[0]
+    for p in procs:
+        if p.poll() is None:
+            p.terminate()
+    if logs[i] is not None:
+        logs[i].seek(0)
+        tail = logs[i].read().decode(errors="replace")[-3000:]
+        print(f"process {i} failed (exit {code}):\n{tail}", file=sys.stderr)
+    return code
+
+
+def _wait_after_interrupt(procs, grace_s: float = 30.0) -> None:
+    """The children got the same SIGINT and checkpoint: give them `grace_s` to stop, then kill."""
+    deadline = time.time() + grace_s
+    for p in procs:
+        try:
+            p.wait(max(0.1, deadline - time.time()))
+        except subprocess.TimeoutExpired:
+            p.kill()
+
+
 def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train") -> int:
     """Run `python -m module argv --coordinator ... --process-id i` for i < n on this machine."""
     address = f"127.0.0.1:{free_port()}"
@@ -119,29 +147,11 @@ def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train") -> int:
             # no preexec_fn: forking a process whose JAX runtime has started threads is unsafe; the
             # child pins itself (--cpu-cores) before starting its own
             procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT if log else None))
-        while True:
-            codes = [p.poll() for p in procs]
-            failed = [(i, c) for i, c in enumerate(codes) if c not in (None, 0)]
-            if failed:  # the others would wait for it in a collective forever
-                i, code = failed[0]
-                for p in procs:
-                    if p.poll() is None:
-                        p.terminate()
-                if logs[i] is not None:
-                    logs[i].seek(0)
-                    tail = logs[i].read().decode(errors="replace")[-3000:]
-                    print(f"process {i} failed (exit {code}):\n{tail}", file=sys.stderr)
-                return code
-            if all(c == 0 for c in codes):
-                return 0
+        while (code := _first_failure(procs, logs)) is None:
             time.sleep(0.2)
-    except KeyboardInterrupt:  # the children got the same SIGINT and checkpoint; give them time to stop
-        deadline = time.time() + 30
-        for p in procs:
-            try:
-                p.wait(max(0.1, deadline - time.time()))
-            except subprocess.TimeoutExpired:
-                p.kill()
+        return code
+    except KeyboardInterrupt:
+        _wait_after_interrupt(procs)
         return 130
     finally:
         for p in procs:

@@ -141,3 +141,23 @@ def test_merge_joins_methods_of_the_same_grid_and_refuses_others(tmp_path, capsy
     with pytest.raises(SystemExit) as e:
         evaluate.main(["--merge", f"{tmp_path / 'a'},{tmp_path / 'c'}", "--out", str(tmp_path / "n")])
     assert e.value.code == 2 and "differ in seed" in capsys.readouterr().err
+    old = dict(a)  # a results.json from before content keys (episodes keyed by grid index)
+    old.pop("cell_keys")
+    (tmp_path / "old").mkdir()
+    (tmp_path / "old" / "results.json").write_text(json.dumps(old))
+    with pytest.raises(SystemExit) as e:
+        evaluate.main(["--merge", f"{tmp_path / 'old'},{tmp_path / 'b'}", "--out", str(tmp_path / "o")])
+    assert e.value.code == 2 and "differ in cell_keys" in capsys.readouterr().err
+
+
+def test_cells_are_keyed_by_content_not_by_their_place_in_the_grid():
+    env = EnvParams(max_steps=24)
+    run = lambda targets, dynamics: evaluate.evaluate({"handcrafted": [handcrafted]}, targets, dynamics, "first_order",
+                                                      3, 5, 5.0, log=lambda *a, **k: None, env=env)
+    alone = run([4], ["constant_velocity"])["methods"]["handcrafted"]
+    grid = run([2, 4], ["social_forces", "constant_velocity"])["methods"]["handcrafted"]
+    assert grid["constant_velocity"]["4"] == alone["constant_velocity"]["4"]
+    # and the key does depend on each part of the content
+    keys = [evaluate.cell_key(*c) for c in [(5, "constant_velocity", 4), (6, "constant_velocity", 4),
+                                             (5, "social_forces", 4), (5, "constant_velocity", 3)]]
+    assert len({tuple(np.asarray(jax.random.key_data(k)).ravel()) for k in keys}) == 4

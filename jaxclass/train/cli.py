@@ -183,6 +183,21 @@ def _request_devices(args, ap, config) -> None:
     launch.request_cpu_devices(n)
 
 
+def _start_jax(args, ap, config, job, check_teacher: bool) -> None:
+    """Start JAX for this process (devices, the multi-process job) and check what needs it: the
+    teacher, the sharding over the devices, the observation model's files (exit 2 on bad input)."""
+    _request_devices(args, ap, config)
+    if job is not None:
+        launch.initialize(*job)  # before any other JAX work
+    try:
+        if config.teacher and check_teacher:
+            teacher_policy(config.teacher)  # the teacher's check, now that JAX may start
+        check_shards(config, jax.device_count())
+        check_observation_files(config.env)
+    except (ValueError, TypeError) as err:  # ArtifactError included: a pose library or CNN weights file
+        ap.error(str(err))
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     ap = make_parser()
@@ -205,19 +220,7 @@ def main(argv: list[str] | None = None) -> int:
             ap.error(f"{err} (--local-processes)")
         return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),
                                   args.local_processes)
-    _request_devices(args, ap, config)
-    if job is not None:
-        launch.initialize(*job)  # before any other JAX work
-    if config.teacher and not resume:
-        try:
-            teacher_policy(config.teacher)  # the teacher's check, now that JAX may start
-        except (ValueError, TypeError) as err:
-            ap.error(str(err))
-    try:
-        check_shards(config, jax.device_count())
-        check_observation_files(config.env)
-    except ValueError as err:  # ArtifactError included: a pose library or CNN weights file
-        ap.error(str(err))
+    _start_jax(args, ap, config, job, check_teacher=not resume)
     try:
         result = run(config, out, resume, stop_after=args.stop_after)
     except checkpoint.ArtifactError as err:  # a checkpoint of another configuration
