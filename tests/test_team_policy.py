@@ -62,8 +62,23 @@ def test_warm_started_team_network_acts_as_independent_attention_copies():
     p2["mates"]["out"]["w"] = jnp.ones_like(p2["mates"]["out"]["w"]) * 0.1
     moved = np.asarray(TeamNetworkPolicy(apply, p2)(jax.random.PRNGKey(0), obs, s, TEAM))
     assert not np.allclose(moved, joint)
-    with pytest.raises(ValueError, match="init_from must name an attention policy"):
+    with pytest.raises(ValueError, match="init_from must name an attention or attention_team policy"):
         warm_started(init, nets.AttentionTeamConfig(init_from="lstm"))
+
+
+def test_a_team_warm_starts_from_a_trained_team_and_not_a_single_drone_network():
+    """init_from=attention_team copies every block, the teammate block included (fine-tuning a team)."""
+    from jaxclass.policies.networks import load_shipped
+
+    config = nets.AttentionTeamConfig(init_from="attention_team", init_seed=1)
+    init, _ = nets.make("attention_team", config)
+    params = warm_started(init, config)(jax.random.PRNGKey(0), TEAM.obs_dim)
+    shipped = jax.tree_util.tree_map(lambda x: np.asarray(x[1]), load_shipped("attention_team").params)
+    jax.tree_util.tree_map(np.testing.assert_array_equal, params, shipped)
+    single = nets.AttentionConfig(init_from="attention_team")
+    init1, _ = nets.make("attention", single)
+    with pytest.raises(ValueError, match="starts a team network only"):
+        warm_started(init1, single)(jax.random.PRNGKey(0), TEAM.obs_dim)
 
 
 def test_team_rollout_with_one_drone_equals_the_single_rollout():

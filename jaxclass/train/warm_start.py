@@ -1,5 +1,6 @@
-"""Warm starts: a network that starts as a trained attention policy (`network_config.init_from`,
-a shipped name or a run folder, and `init_seed`, which of its training seeds)."""
+"""Warm starts: a network that starts as a trained attention or attention-team policy
+(`network_config.init_from`, a shipped name or a run folder, and `init_seed`, which of its
+training seeds)."""
 
 from __future__ import annotations
 
@@ -26,15 +27,27 @@ def warm_started(net_init, network_config):
         trained, what = load_policy(Path(name) / files.POLICY_FILE), f"run folder {name}"
     else:
         trained, what = load_shipped(name), repr(name)
-    if trained.network != "attention":
-        raise ValueError(f"network_config.init_from must name an attention policy (shipped or a run folder), {what} "
-                         f"is {trained.network!r}")
+    if trained.network not in ("attention", "attention_team"):
+        raise ValueError(f"network_config.init_from must name an attention or attention_team policy (shipped or a run "
+                         f"folder), {what} is {trained.network!r}")
     seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
     if network_config.init_seed >= seeds:
         raise ValueError(f"network_config.init_seed must be in [0, {seeds - 1}] for {what}, got {network_config.init_seed}")
     base = jax.tree_util.tree_map(lambda x: jnp.asarray(x[network_config.init_seed]), trained.params)
 
+    copied = ("sab", "pma", "heads", "mates") if trained.network == "attention_team" else ("sab", "pma", "heads")
+
     def init(key, obs_dim):
-        return dict(net_init(key, obs_dim), sab=base["sab"], pma=base["pma"], heads=base["heads"])
+        params = net_init(key, obs_dim)
+        if set(copied) - set(params):
+            raise ValueError(f"network_config.init_from: {what} is a team policy; it starts a team network only "
+                             f"(--network attention_team)")
+        fresh = {k: params[k] for k in copied}
+        if jax.tree_util.tree_structure(fresh) != jax.tree_util.tree_structure({k: base[k] for k in copied}) or any(
+                a.shape != b.shape for a, b in zip(jax.tree_util.tree_leaves(fresh),
+                                                   jax.tree_util.tree_leaves({k: base[k] for k in copied}))):
+            raise ValueError(f"network_config.init_from: {what}'s parameters do not fit this network's config "
+                             f"(heads, widths)")
+        return dict(params, **{k: base[k] for k in copied})
 
     return init
