@@ -14,6 +14,24 @@ if "xla_backend_optimization_level" not in os.environ.get("XLA_FLAGS", ""):
     os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_backend_optimization_level=0").strip()
 OPTIMISED = {"xla_backend_optimization_level": 2}  # jax.jit(..., compiler_options=OPTIMISED): XLA's default
 
+# One persistent compilation cache per test session, shared by the pytest-xdist workers and every
+# subprocess a test starts (they inherit the environment): many tests compile the same programs
+# (the tiny training run, the evaluation of a rule at the same shapes, reset and step of the same
+# EnvParams), and a warm cache halves such a test's CPU time (measured: the evaluate CLI test, 51 s
+# against 22 s user time). It caches XLA's compiled programs only, keyed by the program and the
+# flags: tracing (what the no-retrace tests count) is unchanged. Set JAX_COMPILATION_CACHE_DIR to
+# keep your own; the session's temporary one is removed by the process that made it.
+if "JAX_COMPILATION_CACHE_DIR" not in os.environ:
+    import atexit
+    import shutil
+    import tempfile
+
+    _cache_dir = tempfile.mkdtemp(prefix="jaxclass-tests-xla-cache-")
+    os.environ["JAX_COMPILATION_CACHE_DIR"] = _cache_dir
+    atexit.register(shutil.rmtree, _cache_dir, ignore_errors=True)
+os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "0")
+os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_ENTRY_SIZE_BYTES", "0")
+
 import jax  # noqa: E402
 import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402

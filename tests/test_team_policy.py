@@ -15,11 +15,18 @@ from jaxclass.policies import handcrafted
 from jaxclass.policies.by_name import resolve_policies
 from jaxclass.policies.networks import TeamNetworkPolicy
 from jaxclass.rollout import assigned_views, run_episodes, run_team_episodes
-from jaxclass.sim import EnvParams, observe
-from jaxclass.sim.team import MATE_DIM, drone_view, learner_reset, learner_step, team_reset
+from jaxclass.sim import EnvParams
+from jaxclass.sim import observe as _observe
+from jaxclass.sim.team import MATE_DIM, learner_step, team_reset
+from jaxclass.sim.team import drone_view as _drone_view
+from jaxclass.sim.team import learner_reset as _learner_reset
 from jaxclass.train import warm_started
 
 TEAM = EnvParams(num_drones=2, min_targets=6, max_targets=6)
+# compiled once: run eagerly, each of these dispatches op by op (a minute of the file's time)
+learner_reset = jax.jit(_learner_reset, static_argnums=1)
+observe = jax.jit(_observe, static_argnums=1)
+drone_view = jax.jit(_drone_view, static_argnums=1)
 
 
 def test_learner_observation_rows():
