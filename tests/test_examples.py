@@ -19,6 +19,7 @@ def _load(name):
     return module
 
 
+@pytest.mark.slow
 def test_purejaxrl_ppo_improves_its_return():
     """200 updates on one target: the reward per step of the last tenth of training is at least
     0.3 above the first tenth's (seeds 0-3 gained 0.65-1.5 when this was written)."""
@@ -48,6 +49,7 @@ def test_own_loop_classifies_with_its_rule_and_not_without():
     assert ex.main(["--episodes", "2", "--targets", "2"]) == 0
 
 
+@pytest.mark.slow
 def test_custom_env_training_and_evaluating_the_run(tmp_path):
     train_ex, eval_ex = _load("custom_env_training"), _load("evaluate_run")
     config = train_ex.config_for(4096)

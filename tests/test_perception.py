@@ -211,6 +211,7 @@ def test_pose_library_from_the_cnn():
     assert np.all(np.einsum("...cc->...c", probs) >= 1 / 3 - 1e-6)
 
 
+@pytest.mark.slow
 def test_evaluate_and_render_with_the_cnn_in_the_loop(tmp_path, capsys):
     import json
 

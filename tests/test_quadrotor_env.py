@@ -36,6 +36,7 @@ def test_quadrotor_rollout_is_finite_and_inside_the_arena():
     np.testing.assert_allclose(np.asarray(quad[..., :2]), np.asarray(pos), atol=1e-5)  # one pose, two views
 
 
+@pytest.mark.slow
 def test_same_policy_flies_both_drones_and_loses_little():
     policy = make_handcrafted(3.0)
     key = jax.random.PRNGKey(0)

@@ -9,6 +9,7 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 import numpy as np
+import pytest
 
 from jaxclass.ppo.loss import Batch, ppo_loss
 
@@ -63,6 +64,7 @@ def _params(run: Path):
     return load_policy(run / "policy.npz").params
 
 
+@pytest.mark.slow
 def test_two_local_processes_equal_one_process_with_two_devices_and_resume(tmp_path):
     one = _train(TINY + ["--out", str(tmp_path / "one")], devices=2)
     assert "2 device(s)" in one

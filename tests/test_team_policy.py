@@ -123,6 +123,7 @@ TINY = ["--distill-steps", "0", "--phases", "512:2:3", "--num-envs", "8", "--rol
         "--num-epochs", "1", "--updates-per-chunk", "1", "--cpu-devices", "1"]
 
 
+@pytest.mark.slow
 def test_train_a_team_then_evaluate_it(tmp_path, capsys):
     """`python -m jaxclass.train --network attention_team --env num_drones=2`: trains from the
     shipped attention policy, writes a policy that `evaluate` flies as a team; the wrong pairings

@@ -17,6 +17,7 @@ TINY = ["--distill-steps", "0", "--phases", "1024:1:2", "--num-envs", "16", "--r
         "--num-epochs", "1", "--updates-per-chunk", "1", "--cpu-devices", "1"]
 
 
+@pytest.mark.slow
 def test_social_forces_and_a_network_config_from_train_to_evaluate_and_render(tmp_path, capsys):
     run = tmp_path / "run"
     assert train.main(TINY + ["--network", "attention", "--env", "dynamics=social_forces", "--env", "social.v0=3.0",
@@ -50,6 +51,7 @@ def test_social_forces_and_a_network_config_from_train_to_evaluate_and_render(tm
     assert gif.exists()
 
 
+@pytest.mark.slow
 def test_pose_library_run_trains_and_evaluates_with_its_library(tmp_path, capsys):
     lib = tmp_path / "lib.npz"
     np.savez(lib, **build_library(EnvParams(), np.linspace(1.0, 15.0, 8), np.radians(np.linspace(-60, 60, 7)),
