@@ -89,6 +89,7 @@ def _params(out):
     return checkpoint.load(out / "checkpoint.npz", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
 
 
+@pytest.mark.slow
 def test_cli_distills_then_trains_and_resumes_exactly(tmp_path, monkeypatch):
     full = tmp_path / "full"
     lines = []

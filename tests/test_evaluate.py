@@ -61,6 +61,7 @@ def test_methods_share_episodes():
     np.testing.assert_array_equal(s[:, -1], np.asarray(b["num_classified"]))
 
 
+@pytest.mark.slow
 def test_cli_with_builtin_and_trained_policies(tmp_path):
     # a run folder as `python -m jaxclass.train` leaves it (policy.npz; the trainer has its own tests)
     from jaxclass import nets
@@ -127,6 +128,7 @@ def test_single_target_network_runs_sequentially():
     np.testing.assert_allclose(np.asarray(a), np.clip(np.asarray(mean), -1, 1), rtol=1e-5, atol=1e-6)
 
 
+@pytest.mark.slow
 def test_merge_joins_methods_of_the_same_grid_and_refuses_others(tmp_path, capsys):
     args = ["--targets", "1", "--episodes", "2", "--dynamics", "constant_velocity", "--time-s", "5"]
     assert evaluate.main(["--policy", "random", "--out", str(tmp_path / "a")] + args) == 0

@@ -16,6 +16,7 @@ _reset = jax.jit(team_reset, static_argnums=1)
 _step = jax.jit(team_step, static_argnums=3)
 
 
+@pytest.mark.slow
 def test_team_env_dicts_equal_the_team_step():
     env = TeamEnv(PARAMS)
     assert env.agents == ["drone_0", "drone_1"] and env.num_agents == 2

@@ -14,6 +14,7 @@ from conftest import OPTIMISED, reset_batch
 P = EnvParams(max_targets=4, drone_model="quadrotor")
 
 
+@pytest.mark.slow
 def test_quadrotor_rollout_is_finite_and_inside_the_arena():
     n = 32
     keys = jax.random.split(jax.random.PRNGKey(0), n)

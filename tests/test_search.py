@@ -81,6 +81,7 @@ def test_bad_settings_name_the_field(field, value):
         Search(APPLY, NET_PARAMS, **dict(SMALL, **{field: value}))
 
 
+@pytest.mark.slow
 def test_evaluate_runs_the_search_and_names_bad_settings(tmp_path, capsys):
     code = evaluate_main(["--policy", "search", "--search", "samples=2", "--search", "perturb_steps=2", "--search",
                           "horizon=2", "--targets", "2", "--episodes", "1", "--dynamics", "constant_velocity",

@@ -133,6 +133,7 @@ def test_every_drones_reading_reaches_the_team_belief():
     assert v.measurement.shape == (1, 2)
 
 
+@pytest.mark.slow
 def test_team_step_jits_once_and_stays_finite():
     params = EnvParams(num_drones=3, min_targets=5, max_targets=5)
     traces = []

@@ -148,6 +148,7 @@ def test_train_a_team_then_evaluate_it(tmp_path, capsys):
         assert "attention_team" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_render_a_team(tmp_path):
     """`render --drones 2` writes a GIF; a team's state is drawn with both drones' fields of view."""
     from jaxclass import render

@@ -21,6 +21,7 @@ def _params(out):
     return checkpoint.load(out / "checkpoint.npz", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
 
 
+@pytest.mark.slow
 def test_run_folder_and_exact_resume(tmp_path):
     full = tmp_path / "full"
     train.run(TINY, full, log=lambda *a, **k: None)
@@ -70,6 +71,7 @@ def test_closing_episodes_flag():
         train.closing_episodes("-1", TINY)
 
 
+@pytest.mark.slow
 def test_non_finite_loss_stops_and_keeps_last_good_checkpoint(tmp_path, monkeypatch):
     real = train.compiled.step_batch
 
@@ -116,6 +118,7 @@ def test_cli_config_file_and_flags(tmp_path):
     assert e.value.code == 2
 
 
+@pytest.mark.slow
 def test_seeds_run_as_one_program(tmp_path):
     config = TINY.replace(num_seeds=2, phases=(Phase(2 * 512, 1, 2),), network="single_target")  # small compile
     train.run(config, tmp_path, log=lambda *a, **k: None)
