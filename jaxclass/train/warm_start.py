@@ -42,12 +42,11 @@ def warm_started(net_init, network_config):
         if set(copied) - set(params):
             raise ValueError(f"network_config.init_from: {what} is a team policy; it starts a team network only "
                              f"(--network attention_team)")
-        fresh = {k: params[k] for k in copied}
-        if jax.tree_util.tree_structure(fresh) != jax.tree_util.tree_structure({k: base[k] for k in copied}) or any(
-                a.shape != b.shape for a, b in zip(jax.tree_util.tree_leaves(fresh),
-                                                   jax.tree_util.tree_leaves({k: base[k] for k in copied}))):
+        loaded = {k: base[k] for k in copied}
+        shapes = lambda tree: jax.tree_util.tree_map(jnp.shape, tree)
+        if shapes({k: params[k] for k in copied}) != shapes(loaded):
             raise ValueError(f"network_config.init_from: {what}'s parameters do not fit this network's config "
                              f"(heads, widths)")
-        return dict(params, **{k: base[k] for k in copied})
+        return dict(params, **loaded)
 
     return init
