@@ -75,7 +75,7 @@ def measure(config, name: str, eval_at: list[int], targets: list[int], episodes:
         t_eval = time.perf_counter()
         wall = t_eval - t0 - eval_s[0]
         tc = train.as_train_config(config)
-        res = evaluate_params(tc.network, ts.params, targets, episodes, eval_seed, tc.network_config, tc.env)
+        res = evaluate_params(tc.network.name, ts.params, targets, episodes, eval_seed, tc.network.config, tc.env)
         eval_s[0] += time.perf_counter() - t_eval
         points.append({"env_steps": total_steps, "stage": "distill" if phase_i < 0 else f"phase {phase_i + 1}",
                        "train_wall_s": round(wall, 1), **res})
@@ -88,13 +88,19 @@ def measure(config, name: str, eval_at: list[int], targets: list[int], episodes:
     result = {"name": name, "command": command, "config": config.to_dict(), "eval_targets": targets,
               "episodes": episodes, "eval_seed": eval_seed, "points": points,
               "train_wall_s": round(time.perf_counter() - t0 - eval_s[0], 1)}
-    path = write_result(RESULTS, f"{name}-seed{config.seed}", info, result)
+    path = write_result(RESULTS, f"{name}-seed{config.run.seed}", info, result)
     print(f"{name}: {headline(info)}; wrote {path}")
     return json.loads(path.read_text())
 
 
 def _spread(vals: list[float]) -> str:
     return f"{np.mean(vals):.1f} ± {np.std(vals):.1f}" if len(vals) > 1 else f"{vals[0]:.1f}"
+
+
+def _seeds(config: dict) -> dict:
+    """The dict holding `num_seeds` in a result's config: its `run` branch, or the config itself
+    (the flat format of results written before the settings tree)."""
+    return config["run"] if "run" in config else config
 
 
 def by_variant(results: list[dict]) -> list[dict]:
@@ -106,7 +112,7 @@ def by_variant(results: list[dict]) -> list[dict]:
             joined[r["name"]] = json.loads(json.dumps(r))
             continue
         j = joined[r["name"]]
-        j["config"]["num_seeds"] += r["config"]["num_seeds"]
+        _seeds(j["config"])["num_seeds"] += _seeds(r["config"])["num_seeds"]
         j["train_wall_s"] = max(j["train_wall_s"], r["train_wall_s"])
         for pj, pr in zip(j["points"], r["points"]):
             if pj["env_steps"] != pr["env_steps"]:
@@ -128,7 +134,7 @@ def table(results: list[dict]) -> str:
         for p in r["points"]:
             cells = [_spread(p["mean"][str(n)]) if str(n) in p["mean"] else "" for n in targets]
             cells += [_spread(p["stochastic"][str(n)]) if str(n) in p["stochastic"] else "" for n in targets]
-            lines.append(f"| {r['name']} | {r['config']['num_seeds']} | {p['env_steps']:,} | {p['train_wall_s']:.0f} | "
+            lines.append(f"| {r['name']} | {_seeds(r['config'])['num_seeds']} | {p['env_steps']:,} | {p['train_wall_s']:.0f} | "
                          + " | ".join(cells) + " |")
     return "\n".join(lines)
 
@@ -168,7 +174,7 @@ def evaluate_run(args, ap) -> int:
         ap.error(f"--evaluate-run: {err}")
     config = train.TrainConfig.from_dict(json.loads((run / "config.json").read_text()))
     rows = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
-    wall = sum(config.steps_per_update * config.num_seeds / r["steps_per_s"] for r in rows)
+    wall = sum(config.ppo.steps_per_update * config.run.num_seeds / r["steps_per_s"] for r in rows)
     targets = [int(x) for x in args.eval_targets.split(",") if x]
     res = evaluate_params(trained.network, trained.params, targets, args.episodes, args.eval_seed,
                           trained.network_config, trained.env)
@@ -178,7 +184,7 @@ def evaluate_run(args, ap) -> int:
               "config": config.to_dict(), "eval_targets": targets, "episodes": args.episodes,
               "eval_seed": args.eval_seed, "train_wall_s": round(wall, 1),
               "points": [{"env_steps": rows[-1]["total_env_steps"], "stage": "end", "train_wall_s": round(wall, 1), **res}]}
-    path = write_result(RESULTS, f"{name}-seed{config.seed}", info, result)
+    path = write_result(RESULTS, f"{name}-seed{config.run.seed}", info, result)
     print(table([json.loads(path.read_text())]))
     return 0
 
@@ -212,8 +218,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.episodes < 1:
         ap.error(f"--episodes must be >= 1, got {args.episodes}")
     config = train.config_from_args(args, ap)
-    total = sum(config.updates_in(p) * config.steps_per_update for p in
-                ((train.distill_phase(config),) if config.distill_steps else ()) + config.phases)
+    total = sum(config.ppo.updates_in(p) * config.ppo.steps_per_update for p in
+                ((train.distill_phase(config),) if config.distill.steps else ()) + config.ppo.phases)
     try:
         eval_at = [int(float(x)) for x in args.eval_at.split(",") if x] or [total * k // 4 for k in (1, 2, 3)]
         targets = [int(x) for x in args.eval_targets.split(",") if x]

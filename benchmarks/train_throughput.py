@@ -58,14 +58,14 @@ def chunk_rate(config, chunks: int) -> float:
 
     from jaxclass import train
 
-    phase = config.phases[0]
+    phase = config.ppo.phases[0]
     fresh, _, chunk = train.build(config, phase)
     ts = fresh(train.seed_keys(config, 0))
     ts, _ = jax.block_until_ready(chunk(ts))  # compile
     t0 = time.perf_counter()
     for _ in range(chunks):
         ts, _ = jax.block_until_ready(chunk(ts))
-    return chunks * config.updates_per_chunk * config.steps_per_update * config.num_seeds / (time.perf_counter() - t0)
+    return chunks * config.ppo.updates_per_chunk * config.ppo.steps_per_update * config.run.num_seeds / (time.perf_counter() - t0)
 
 
 def split(config, targets: int, repeats: int = 2) -> dict:
@@ -76,11 +76,11 @@ def split(config, targets: int, repeats: int = 2) -> dict:
     from jaxclass.ppo import make_trainer
     from jaxclass.sim import reset, step_batch
 
-    env_params = train.env_params_for(config, config.phases[0])
-    net = nets.make(config.network)  # the Network, as jaxclass.train passes it (its batched form)
-    tr = make_trainer(config, env_params, reset, net, net.init, env_params.obs_dim, step_batch=step_batch)
+    env_params = train.env_params_for(config, config.ppo.phases[0])
+    net = nets.make(config.network.name, config.network.config)  # the Network, as jaxclass.train passes it (its batched form)
+    tr = make_trainer(config.ppo, env_params, reset, net, net.init, env_params.obs_dim, step_batch=step_batch)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))
-    n, t_len = config.num_envs, config.rollout_steps
+    n, t_len = config.ppo.num_envs, config.ppo.rollout_steps
 
     @jax.jit
     def env_only(ts):
@@ -115,30 +115,32 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--split", action="store_true")
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
     args = ap.parse_args(argv)
-    from jaxclass.ppo import PRESETS, Phase
+    from jaxclass.ppo import DistillConfig, Phase
+    from jaxclass.train_config import PRESETS
 
     if args.preset not in PRESETS:
         ap.error(f"--preset must be one of {sorted(PRESETS)}, got {args.preset!r}")
     if args.updates < 2 * args.updates_per_chunk:
         ap.error(f"--updates ({args.updates}) must be at least 2 chunks of --updates-per-chunk ({args.updates_per_chunk})")
     try:
-        config = PRESETS[args.preset].replace(teacher="", distill_steps=0, updates_per_chunk=args.updates_per_chunk,
-                                              phases=(Phase(args.updates * PRESETS[args.preset].steps_per_update,
-                                                            args.targets, args.targets),))
+        base = PRESETS[args.preset]
+        phases = (Phase(args.updates * base.ppo.steps_per_update, args.targets, args.targets),)
+        config = base.replace(distill=DistillConfig(),
+                              ppo=base.ppo.replace(updates_per_chunk=args.updates_per_chunk, phases=phases))
     except ValueError as err:
         ap.error(str(err))
     from jaxclass import launch
 
-    devices = launch.auto_cpu_devices(config.num_envs, config.minibatch_size)
+    devices = launch.auto_cpu_devices(config.ppo.num_envs, config.ppo.minibatch_size)
     cli_env = dict(os.environ)  # the CLIs choose their own devices
     launch.request_cpu_devices(devices)  # what the CLI's default asks for, before JAX starts here
     info = machine.describe()
     print(f"machine: {machine.headline(info)}")
-    print(f"config: --preset {args.preset}, {args.targets} targets, {config.num_envs} envs x {config.rollout_steps} "
-          f"steps = {config.steps_per_update:,} steps/update, minibatch {config.minibatch_size}, "
-          f"{config.num_epochs} epochs, {args.updates} updates per run", flush=True)
+    print(f"config: --preset {args.preset}, {args.targets} targets, {config.ppo.num_envs} envs x {config.ppo.rollout_steps} "
+          f"steps = {config.ppo.steps_per_update:,} steps/update, minibatch {config.ppo.minibatch_size}, "
+          f"{config.ppo.num_epochs} epochs, {args.updates} updates per run", flush=True)
     common = ["--preset", args.preset, "--teacher", "", "--distill-steps", "0",
-              "--phases", f"{config.phases[0].steps}:{args.targets}:{args.targets}",
+              "--phases", f"{config.ppo.phases[0].steps}:{args.targets}:{args.targets}",
               "--updates-per-chunk", str(args.updates_per_chunk)]
     cores = sorted(os.sched_getaffinity(0))
     runs = [("cli-1core", f"python -m jaxclass.train ... --cpu-cores {cores[0]}", ["--cpu-cores", str(cores[0])]),
@@ -147,7 +149,7 @@ def main(argv: list[str] | None = None) -> int:
             ("cli-default", f"python -m jaxclass.train ... (default: {devices} CPU devices)", []),
             (f"cli-{args.processes}proc", f"python -m jaxclass.train ... --local-processes {args.processes}",
              ["--local-processes", str(args.processes)])]
-    if config.network == "attention":
+    if config.network.name == "attention":
         runs.append(("cli-bf16", "python -m jaxclass.train ... --net matmul_dtype=bfloat16 (default devices)",
                      ["--net", "matmul_dtype=bfloat16"]))
     rows = []
@@ -164,7 +166,8 @@ def main(argv: list[str] | None = None) -> int:
     ref = rows[0]["env_steps_per_s"]
     lines = [f"machine: {machine.headline(info)}",
              f"python -m jaxclass.train --preset {args.preset}, exactly {args.targets} targets, "
-             f"{config.steps_per_update:,} steps/update, minibatch {config.minibatch_size}, {config.num_epochs} epochs",
+             f"{config.ppo.steps_per_update:,} steps/update, minibatch {config.ppo.minibatch_size}, "
+             f"{config.ppo.num_epochs} epochs",
              f"{'run':<12} {'env steps/s':>12} {'vs 1 core':>9}  what"]
     for r in rows:
         r["vs_one_core"] = r["env_steps_per_s"] / ref

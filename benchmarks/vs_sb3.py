@@ -99,12 +99,14 @@ def run_sb3(args) -> dict:
 
 def run_jaxclass(args, network: str) -> dict:
     from jaxclass import nets, train
-    from jaxclass.ppo import Phase
+    from jaxclass.ppo import Phase, PPOConfig
+    from jaxclass.sim import EnvParams
 
     net = nets.MLPConfig(max_targets=args.targets) if network == "mlp" else None  # flat: one target count
-    config = train.TrainConfig(network=network, network_config=net, phases=(Phase(args.steps, args.targets, args.targets),),
-                               num_envs=args.num_envs, rollout_steps=args.rollout_steps, num_epochs=4,
-                               randomize_beliefs=False, updates_per_chunk=4)
+    ppo = PPOConfig(phases=(Phase(args.steps, args.targets, args.targets),), num_envs=args.num_envs,
+                    rollout_steps=args.rollout_steps, num_epochs=4, updates_per_chunk=4)
+    config = train.TrainConfig(ppo=ppo, env=EnvParams(randomize_beliefs=False),
+                               network=train.NetworkSettings(network, net))
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
         train.run(config, Path(d), log=lambda *a, **k: None)
@@ -113,7 +115,7 @@ def run_jaxclass(args, network: str) -> dict:
     steps = rows[-1]["total_env_steps"]
     late = [r["classified_fraction"] for r in rows if r["total_env_steps"] > 0.75 * steps
             and r.get("classified_fraction") is not None]
-    chunk = config.updates_per_chunk
+    chunk = config.ppo.updates_per_chunk
     steady = [r["steps_per_s"] for r in rows[chunk:]]  # chunks after the first (which compiles)
     return {"wall_s": wall, "env_steps": steps, "steps_per_s": steps / wall,
             "steady_steps_per_s": float(np.median(steady)) if steady else None,

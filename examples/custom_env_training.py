@@ -16,15 +16,17 @@ import sys
 from pathlib import Path
 
 from jaxclass import train
-from jaxclass.ppo import PRESETS, Phase
+from jaxclass.ppo import DistillConfig, Phase
 from jaxclass.sim import EnvParams
-from jaxclass.train_config import TrainConfig
+from jaxclass.train_config import PRESETS, TrainConfig
 
 
 def config_for(steps: int) -> TrainConfig:
-    env = EnvParams(arena_size=30.0, dynamics="social_forces", target_speed_mean=0.8)
-    ppo = PRESETS["default"].replace(phases=(Phase(steps, 1, 3),), teacher="", distill_steps=0)
-    return TrainConfig.from_ppo(ppo, env=env)
+    """The default preset's learner on 1-3 targets, no distillation, in a smaller arena with social
+    forces (the settings tree: replace a branch, or a field of one)."""
+    env = EnvParams(arena_size=30.0, dynamics="social_forces", target_speed_mean=0.8, randomize_beliefs=True)
+    default = PRESETS["default"]
+    return default.replace(ppo=default.ppo.replace(phases=(Phase(steps, 1, 3),)), distill=DistillConfig(), env=env)
 
 
 def main(argv=None) -> int:

@@ -2,7 +2,7 @@
 
 One way to save and rebuild every settings class (`EnvParams` with its nested social-force,
 walker, quadrotor and MPC settings, the network configs, `PPOConfig` with its tuple of phases,
-`TrainConfig`), so that a run folder's
+`TrainConfig`, a tree of them), so that a run folder's
 config.json and a policy file's header rebuild exactly the settings a run used. The command
 lines' `--env dynamics=social_forces` and `--net num_heads=8` go through `assign`. The bottom
 layer: it imports nothing from jaxclass.

@@ -22,6 +22,7 @@ from jaxclass import files, nets, pretrained  # noqa: E402
 from jaxclass.files import ArtifactError  # noqa: E402
 from jaxclass.policies import load_policy, save_policy  # noqa: E402
 from jaxclass.sim import EnvParams  # noqa: E402
+from jaxclass.train_config import TrainConfig  # noqa: E402
 
 
 def main(argv=None) -> int:
@@ -42,23 +43,24 @@ def main(argv=None) -> int:
         except ArtifactError as err:
             ap.error(f"{run}: {err} (has the run finished?)")
         saved.append({"network": network, "params": params, "obs_dim": files.read_meta(run / files.POLICY_FILE)["obs_dim"]})
-        configs.append(json.loads((run / "config.json").read_text()))
+        # the settings tree (a flat config.json of the earlier format read as one)
+        configs.append(TrainConfig.from_dict(json.loads((run / "config.json").read_text())).to_dict())
         curves.append([json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()])
     # a run's seed, and which warm start it began from (init_from: a shipped policy or a run folder,
     # init_seed: which of its seeds), may differ
     warm = ("init_seed", "init_from")
-    strip = lambda c: {k: ({f: x for f, x in v.items() if f not in warm} if k == "network_config" and
-                           isinstance(v, dict) else v) for k, v in c.items() if k not in ("seed", "num_seeds")}
+    strip = lambda c: dict(c, run=None, network=dict(c["network"], config={
+        f: x for f, x in c["network"]["config"].items() if f not in warm}))
     if any(strip(c) != strip(configs[0]) for c in configs) or len({s["network"] for s in saved}) != 1:
         ap.error("the runs differ in more than their seed: not one policy")
-    config = dict(configs[0], num_seeds=sum(c["num_seeds"] for c in configs))  # seed: the first run's
-    starts = [{f: (c.get("network_config") or {}).get(f) for f in warm} for c in configs]
+    config = dict(configs[0], run=dict(configs[0]["run"], num_seeds=sum(c["run"]["num_seeds"] for c in configs)))
+    starts = [{f: c["network"]["config"].get(f) for f in warm} for c in configs]  # seed above: the first run's
     if any(Path(str(s["init_from"] or "")).is_dir() for s in starts):  # a run folder on this machine: not a
-        config["network_config"] = dict(config["network_config"], init_from="", init_seed=0)  # name a user has
+        config["network"] = dict(config["network"], config=dict(config["network"]["config"], init_from="", init_seed=0))
     if args.pose_library is not None:
         from jaxclass.sim.pose_library import load_library
 
-        old = config.get("env", {}).get("pose_library", "")
+        old = config["env"]["pose_library"]
         try:
             same = old and all(np.array_equal(a, b) for a, b in zip(load_library(old).values(),
                                                                     load_library(args.pose_library).values()))
@@ -67,9 +69,10 @@ def main(argv=None) -> int:
         if not same:
             ap.error(f"--pose-library {args.pose_library}: not the same library as the run's ({old!r})")
         config["env"] = dict(config["env"], pose_library=args.pose_library)
-    steps_per_update = config["num_envs"] * config["rollout_steps"]
+    steps_per_update = config["ppo"]["num_envs"] * config["ppo"]["rollout_steps"]
     # runs side by side (one per core) take the longest one's time
-    walls = [sum(steps_per_update * c["num_seeds"] / r["steps_per_s"] for r in rows) for c, rows in zip(configs, curves)]
+    walls = [sum(steps_per_update * c["run"]["num_seeds"] / r["steps_per_s"] for r in rows)
+             for c, rows in zip(configs, curves)]
     rows = curves[0]
     k = max(1, len(rows) // 10)
     mean_over = lambda key, rs: [r[key] for r in rs[-k:] if r.get(key) is not None]
@@ -78,7 +81,7 @@ def main(argv=None) -> int:
             if any(mean_over(key, rs) for rs in curves)}
     params = jax.tree_util.tree_map(lambda *xs: np.concatenate([np.asarray(x) for x in xs]), *[s["params"] for s in saved])
     meta = {"obs_dim": saved[0]["obs_dim"], "config": config, "env_steps": rows[-1]["total_env_steps"],
-            "updates": len(rows), "run_seeds": [c["seed"] for c in configs],
+            "updates": len(rows), "run_seeds": [c["run"]["seed"] for c in configs],
             "run_init_seeds": [s["init_seed"] for s in starts], "run_init_from": [s["init_from"] for s in starts],
             "train_wall_s": round(max(walls), 1),
             "train_wall_s_per_run": [round(w, 1) for w in walls],
@@ -90,13 +93,13 @@ def main(argv=None) -> int:
     # the policy file's header: the network config and environment of the card's config (a run-folder
     # warm start blanked, the pose library as recorded above), as `load_shipped` rebuilds them
     network = saved[0]["network"]
-    network_config = nets.config_from_dict(network, config.get("network_config"))
-    env = EnvParams.from_dict(config.get("env", {})).replace(randomize_beliefs=False)
+    network_config = nets.config_from_dict(network, config["network"]["config"])
+    env = EnvParams.from_dict(config["env"]).replace(randomize_beliefs=False)
     pretrained.save(args.name, lambda path: save_policy(path, network, saved[0]["obs_dim"], params, network_config, env),
                     dict(meta, network=network))
     size = os.path.getsize(pretrained.HERE / f"{args.name}.npz")
     print(f"wrote jaxclass/pretrained/{args.name}.npz ({size / 1024:.0f} KiB) and .json: {saved[0]['network']}, "
-          f"{config['num_seeds']} seed(s), {meta['env_steps']:,} steps, {max(walls) / 60:.1f} min")
+          f"{config['run']['num_seeds']} seed(s), {meta['env_steps']:,} steps, {max(walls) / 60:.1f} min")
     return 0
 
 

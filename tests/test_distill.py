@@ -11,7 +11,7 @@ import pytest
 
 from conftest import interrupt_after, reset_batch
 from jaxclass import nets, train
-from jaxclass.ppo import Phase, PPOConfig, checkpoint
+from jaxclass.ppo import DistillConfig, Phase, PPOConfig, checkpoint
 from jaxclass.ppo.distill import make_distiller
 from jaxclass.rollout import run_episodes, run_network_episodes
 from jaxclass.policies import network_policies
@@ -31,16 +31,16 @@ def constant_teacher():
 @pytest.fixture(scope="module")
 def distilled():
     config = PPOConfig(phases=(Phase(10**5, 1, 3),), num_envs=16, rollout_steps=16, minibatch_size=64, num_epochs=2,
-                       updates_per_chunk=12, teacher="handcrafted", distill_steps=12 * 256,
-                       distill_learning_rate=1e-2)
+                       updates_per_chunk=12)
+    distill = DistillConfig(teacher="handcrafted", steps=12 * 256, learning_rate=1e-2)
     # episodes of 50 steps, never ended early (nothing is ever classified)
     env = EnvParams(min_targets=1, max_targets=3, max_steps=50, min_area_px=1e12)
     net_init, apply = nets.make("deepsets")
     t_init, t_act = constant_teacher()
-    d = make_distiller(config, env, reset, step_batch, apply, net_init, env.obs_dim, t_init, t_act)
+    d = make_distiller(config, distill, env, reset, step_batch, apply, net_init, env.obs_dim, t_init, t_act)
     ds = jax.jit(d.init)(jax.random.PRNGKey(0))
     ds, metrics = jax.jit(d.update_chunk)(ds)
-    return config, env, apply, ds, jax.tree_util.tree_map(np.asarray, metrics)
+    return (config, distill), env, apply, ds, jax.tree_util.tree_map(np.asarray, metrics)
 
 
 def test_student_learns_the_teacher_action(distilled):
@@ -55,16 +55,16 @@ def test_student_learns_the_teacher_action(distilled):
 
 
 def test_teacher_share_falls_to_zero_halfway(distilled):
-    config, *_, metrics = distilled
+    (config, distill), *_, metrics = distilled
     beta = metrics["beta"]
     steps_before = np.arange(len(beta)) * config.steps_per_update
-    np.testing.assert_allclose(beta, np.clip(1 - steps_before / (0.5 * config.distill_steps), 0, 1), atol=1e-6)
+    np.testing.assert_allclose(beta, np.clip(1 - steps_before / (0.5 * distill.steps), 0, 1), atol=1e-6)
     assert metrics["teacher_share"][0] == 1.0 and metrics["teacher_share"][-1] == 0.0
     assert 0.0 < metrics["teacher_share"][3] < 1.0
 
 
 def test_teacher_memory_restarts_with_each_episode(distilled):
-    config, *_, ds, _ = distilled
+    (config, _), *_, ds, _ = distilled
     steps = config.updates_per_chunk * config.rollout_steps  # 192 steps of 50-step episodes
     np.testing.assert_array_equal(np.asarray(ds.teacher_carry), np.full(config.num_envs, steps % 50))
 
@@ -81,12 +81,14 @@ def test_network_episodes_match_run_episodes():
 
 
 # test_train_cli's TINY plus distillation: the PPO phase's compilation is shared with those tests
-TINY = PPOConfig(phases=(Phase(4 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256, num_epochs=1,
-                 updates_per_chunk=1, network="deepsets", teacher="handcrafted", distill_steps=2 * 512)
+TINY = train.TrainConfig().with_flags(phases=(Phase(4 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256,
+                                      num_epochs=1, updates_per_chunk=1, network="deepsets", teacher="handcrafted",
+                                      distill_steps=2 * 512)
 
 
 def _params(out):
-    return checkpoint.load(out / "checkpoint.npz", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
+    fresh = train.build(TINY, TINY.ppo.phases[0])[0]
+    return checkpoint.load(out / "checkpoint.npz", fresh(train.seed_keys(TINY, 0)))[0]
 
 
 @pytest.mark.slow
@@ -127,10 +129,11 @@ def test_cli_distills_then_trains_and_resumes_exactly(tmp_path, monkeypatch):
 
 
 def test_teacher_must_be_named():
-    with pytest.raises(ValueError, match="PPOConfig.teacher must name a policy"):
-        PPOConfig(distill_steps=100)
-    with pytest.raises(ValueError, match="PPOConfig.teacher must be 'handcrafted', 'search' or a shipped policy"):
-        train.build_distill(PPOConfig(teacher="nobody", distill_steps=100, phases=(Phase(100, 1, 2),)))
+    with pytest.raises(ValueError, match="DistillConfig.teacher must name a policy"):
+        DistillConfig(steps=100)
+    with pytest.raises(ValueError, match="DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy"):
+        train.build_distill(train.TrainConfig(ppo=PPOConfig(phases=(Phase(100, 1, 2),)),
+                                              distill=DistillConfig(teacher="nobody", steps=100)))
 
 
 def test_cli_unknown_teacher_exits_2():
@@ -138,4 +141,4 @@ def test_cli_unknown_teacher_exits_2():
     import sys
     p = subprocess.run([sys.executable, "-m", "jaxclass.train", "--teacher", "nobody", "--distill-steps", "100"],
                        capture_output=True, text=True, timeout=120)
-    assert p.returncode == 2 and "PPOConfig.teacher must be 'handcrafted', 'search' or a shipped policy" in p.stderr
+    assert p.returncode == 2 and "DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy" in p.stderr

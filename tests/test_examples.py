@@ -54,10 +54,10 @@ def test_custom_env_training_and_evaluating_the_run(tmp_path):
     train_ex, eval_ex = _load("custom_env_training"), _load("evaluate_run")
     config = train_ex.config_for(4096)
     assert config.env.arena_size == 30.0 and config.env.dynamics == "social_forces"
-    from jaxclass import nets, train
+    from jaxclass import train
 
-    small = config.replace(num_envs=16, rollout_steps=32, minibatch_size=256, num_epochs=1, updates_per_chunk=1,
-                           network="deepsets", network_config=nets.default_config("deepsets"))  # a small compile
+    small = config.with_flags(num_envs=16, rollout_steps=32, minibatch_size=256, num_epochs=1, updates_per_chunk=1,
+                              network="deepsets")  # a small compile
 
     train.run(small, tmp_path / "run", log=lambda *a, **k: None)
     assert (tmp_path / "run" / "policy.npz").exists()

@@ -99,7 +99,7 @@ def _train(env_reset, env_step, config, chunks, env_params=None, net="single_tar
 
 def test_learns_toy_env():
     config = PPOConfig(num_envs=32, rollout_steps=32, minibatch_size=256, num_epochs=4,
-                       learning_rate=1e-3, max_grad_norm=1.0, updates_per_chunk=10, randomize_beliefs=False)
+                       learning_rate=1e-3, max_grad_norm=1.0, updates_per_chunk=10)
     _, m = _train(toy_env.reset, toy_env.step, config, 4)
     ret = m["episode_return"]
     # random actions: the walk rarely reaches the target; mean return about -20 x mean distance
@@ -160,8 +160,7 @@ def test_constant_learning_rate_keeps_its_optimiser_state():
 
 def test_trainer_reports_the_scheduled_learning_rate():
     config = PPOConfig(phases=(Phase(4 * 1024, 1, 1),), num_envs=32, rollout_steps=32, minibatch_size=256,
-                       num_epochs=2, learning_rate=1e-3, lr_schedule="linear", updates_per_chunk=4,
-                       randomize_beliefs=False)
+                       num_epochs=2, learning_rate=1e-3, lr_schedule="linear", updates_per_chunk=4)
     _, m = _train(toy_env.reset, toy_env.step, config, 1)
     np.testing.assert_allclose(m["learning_rate"], 1e-3 * (1.0 - np.arange(4) / 4), rtol=1e-5)
     assert np.all(np.isfinite(m["loss"]))

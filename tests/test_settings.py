@@ -11,10 +11,11 @@ import pytest
 
 from jaxclass import nets, settings
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
-from jaxclass.ppo import PRESETS, Phase, PPOConfig
+from jaxclass.ppo import DistillConfig, Phase, PPOConfig
 from jaxclass.sim import EnvParams
 from jaxclass.sim.social_forces import SocialForceParams
-from jaxclass.train_config import TrainConfig, assign_env, assign_net
+from jaxclass.train_config import (FLAT_NAMES, PRESETS, NetworkSettings, RunSettings, TrainConfig, assign_env, assign_net,
+                                   merge, nest)
 
 
 def test_env_params_round_trip_through_json_with_nested_settings():
@@ -79,36 +80,71 @@ def test_assign_errors_name_the_field(text, needle):
 def test_env_target_counts_come_from_the_phases():
     with pytest.raises(ValueError, match="--env: max_targets is set by the phases"):
         assign_env(EnvParams(), "max_targets=30")
-    config = TrainConfig(phases=(Phase(1000, 2, 5), Phase(1000, 1, 9)), env=EnvParams(dynamics="social_forces"))
+    config = TrainConfig(ppo=PPOConfig(phases=(Phase(1000, 2, 5), Phase(1000, 1, 9))),
+                         env=EnvParams(dynamics="social_forces", randomize_beliefs=True))
     assert (config.env.min_targets, config.env.max_targets) == (2, 5)  # saved: the first phase's
-    e2 = config.env_for(config.phases[1])
+    e2 = config.env_for(config.ppo.phases[1])
     assert (e2.min_targets, e2.max_targets, e2.dynamics, e2.randomize_beliefs) == (1, 9, "social_forces", True)
+    assert TrainConfig().env.randomize_beliefs  # training draws random initial beliefs by default (paper §V-C)
 
 
-def test_train_config_round_trip_and_old_files():
-    config = TrainConfig.from_ppo(PRESETS["distill"], env=EnvParams(dynamics="goal_walkers", arena_size=40.0),
-                                  network_config=nets.AttentionConfig(num_heads=2, head_dim=8))
+def test_train_config_is_one_tree_of_settings_round_trip():
+    config = PRESETS["distill"].replace(env=EnvParams(dynamics="goal_walkers", arena_size=40.0),
+                                        network=NetworkSettings("attention", nets.AttentionConfig(num_heads=2, head_dim=8)))
     d = json.loads(json.dumps(config.to_dict()))
-    assert d["env"]["dynamics"] == "goal_walkers" and d["network_config"]["num_heads"] == 2
+    assert list(d) == ["ppo", "env", "network", "distill", "run"]
+    assert d["env"]["dynamics"] == "goal_walkers" and d["network"]["config"]["num_heads"] == 2
+    assert d["distill"] == {"teacher": "single_target", "steps": 3_000_000, "learning_rate": 1e-3}
+    assert "network" not in d["ppo"] and "seed" not in d["ppo"] and "teacher" not in d["ppo"]  # the learner only
     back = TrainConfig.from_dict(d)
     assert back == config and hash(back) == hash(config)
-    old = PPOConfig(network="deepsets").to_dict()  # a config.json written before the env was saved
-    cfg = TrainConfig.from_dict(old)
-    assert cfg.env == EnvParams().replace(randomize_beliefs=True) and cfg.network_config == nets.DeepSetsConfig()
-    assert TrainConfig.from_ppo(PPOConfig()).network_config == nets.AttentionConfig()  # None: the default
+    assert TrainConfig.from_dict({"run": {"seed": 4}}) == TrainConfig(run=RunSettings(seed=4))  # absent: defaults
+    assert TrainConfig().network.config == nets.AttentionConfig()  # None: the network's default
+
+
+def test_flat_names_go_to_their_branch():
+    """The flags' flat names (and the earlier flat config.json) land in the branch FLAT_NAMES says;
+    every field of every branch but the environment has one, and no two share a name."""
+    c = TrainConfig().with_flags(num_envs=16, teacher="handcrafted", distill_steps=512, seed=3, num_seeds=2,
+                                 network="deepsets", randomize_beliefs=False, distill_learning_rate=0.5)
+    assert (c.ppo.num_envs, c.distill, c.run) == (16, DistillConfig("handcrafted", 512, 0.5), RunSettings(3, 2))
+    assert c.network == NetworkSettings("deepsets") and not c.env.randomize_beliefs
+    named = {v for v in FLAT_NAMES.values()}
+    for branch in ("ppo", "network", "distill", "run"):
+        for f in dataclasses.fields(getattr(c, branch)):
+            assert (branch, f.name) in named, (branch, f.name)
+    assert len(named) == len(FLAT_NAMES)
+    with pytest.raises(ValueError, match="unknown TrainConfig field 'num_env'; branches: ppo, env"):
+        TrainConfig.from_dict({"num_env": 3})
+    with pytest.raises(ValueError, match=r"unknown TrainConfig.ppo field\(s\) \['seed'\]"):
+        TrainConfig.from_dict({"ppo": {"seed": 3}})
+
+
+def test_a_change_of_network_drops_the_old_networks_config():
+    base = TrainConfig(network=NetworkSettings("attention", nets.AttentionConfig(num_heads=2))).to_dict()
+    assert TrainConfig.from_dict(merge(base, nest({"network": "deepsets"}))).network == NetworkSettings("deepsets")
+    same = TrainConfig.from_dict(merge(base, nest({"network": "attention", "gamma": 0.9})))
+    assert same.network.config.num_heads == 2 and same.ppo.gamma == 0.9  # same network: its config kept
+    env = merge(base, {"env": {"arena_size": 30.0}})["env"]
+    assert env["arena_size"] == 30.0 and env["dynamics"] == base["env"]["dynamics"]  # merged field by field
 
 
 def test_train_config_errors():
-    with pytest.raises(ValueError, match="must be a DeepSetsConfig for network 'deepsets'"):
-        TrainConfig(network="deepsets", network_config=nets.AttentionConfig())
-    with pytest.raises(ValueError, match="PPOConfig.network must be one of"):
-        TrainConfig(network="transformer")
+    with pytest.raises(ValueError, match="network config must be a DeepSetsConfig for network 'deepsets'"):
+        NetworkSettings("deepsets", nets.AttentionConfig())
+    with pytest.raises(ValueError, match="network must be one of"):
+        NetworkSettings("transformer")
+    mlp3 = PPOConfig(phases=(Phase(1000, 1, 3),))
     with pytest.raises(ValueError, match=r"network_config.max_targets \(12\) of the 'mlp' network must equal every "
                                          r"phase's max_targets \(phase 1 has 3\)"):
-        TrainConfig(network="mlp", phases=(Phase(1000, 1, 3),))
-    assert TrainConfig(network="mlp", network_config=nets.MLPConfig(max_targets=3), phases=(Phase(1000, 1, 3),))
+        TrainConfig(ppo=mlp3, network=NetworkSettings("mlp"))
+    assert TrainConfig(ppo=mlp3, network=NetworkSettings("mlp", nets.MLPConfig(max_targets=3)))
     with pytest.raises(ValueError, match="phase 1 .* does not fit the environment: EnvParams.max_targets must be in"):
-        TrainConfig(phases=(Phase(1000, 1, 30),), env=EnvParams(arena_size=5.0, max_targets=4))
+        TrainConfig(ppo=PPOConfig(phases=(Phase(1000, 1, 30),)), env=EnvParams(arena_size=5.0, max_targets=4))
+    with pytest.raises(ValueError, match="TrainConfig.env must be a EnvParams, got dict"):
+        TrainConfig(env={})
+    with pytest.raises(ValueError, match=r"RunSettings.num_seeds must be in \[1, 1000\]"):
+        RunSettings(num_seeds=0)
     with pytest.raises(ValueError, match="--net: AttentionConfig has no field 'heads'"):
         assign_net(nets.AttentionConfig(), "heads=2")
 
@@ -126,18 +162,19 @@ def test_every_env_field_is_settable_from_text():
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
-def test_ppo_configs_round_trip_through_the_one_settings_path(name):
-    """PPOConfig (its tuple of Phase dataclasses included) goes through `jaxclass.settings` like
-    every other settings class."""
+def test_presets_round_trip_through_the_one_settings_path(name):
+    """Every preset (a TrainConfig; its tuple of Phase dataclasses included) goes through
+    `jaxclass.settings` like every other settings class."""
     config = PRESETS[name]
     data = json.loads(json.dumps(config.to_dict()))
-    assert data == settings.to_dict(config) and isinstance(data["phases"][0], dict)
-    back = PPOConfig.from_dict(data)
-    assert back == config and all(isinstance(p, Phase) for p in back.phases)
+    assert data == settings.to_dict(config) and isinstance(data["ppo"]["phases"][0], dict)
+    back = TrainConfig.from_dict(data)
+    assert back == config and all(isinstance(p, Phase) for p in back.ppo.phases)
+    assert PPOConfig.from_dict(data["ppo"]) == config.ppo
     with pytest.raises(ValueError, match=r"Phase.min_targets must be in \[1, max_targets=2\]"):
-        PPOConfig.from_dict(dict(data, phases=[{"steps": 10, "min_targets": 3, "max_targets": 2}]))
+        PPOConfig.from_dict(dict(data["ppo"], phases=[{"steps": 10, "min_targets": 3, "max_targets": 2}]))
     with pytest.raises(ValueError, match=r"unknown PPOConfig.phases\[0\] field\(s\) \['targets'\]"):
-        PPOConfig.from_dict(dict(data, phases=[{"steps": 10, "targets": 3}]))
+        PPOConfig.from_dict(dict(data["ppo"], phases=[{"steps": 10, "targets": 3}]))
 
 
 def test_files_of_todays_format_still_load():
@@ -149,11 +186,18 @@ def test_files_of_todays_format_still_load():
 
     data = Path(__file__).parent / "data"
     raw = json.loads((data / "config_2026-12-17.json").read_text())
-    config = TrainConfig.from_dict(raw)
-    assert config.network == "attention" and config.num_seeds == 1 and config.phases == (Phase(1015808, 5, 40),)
+    config = TrainConfig.from_dict(raw)  # the flat format runs wrote before the settings tree
+    assert config.network.name == "attention" and config.run.num_seeds == 1
+    assert config.ppo.phases == (Phase(1015808, 5, 40),) and config.run.seed == raw["seed"]
     assert config.env.observation_model == "cnn" and config.env.fusion_pool == "mean"
-    assert config.network_config.init_from == "attention" and config.learning_rate == 1e-4
-    assert json.loads(json.dumps(config.to_dict())) == raw  # nothing dropped, nothing added
+    assert config.network.config.init_from == "attention" and config.ppo.learning_rate == 1e-4
+    assert config.distill == DistillConfig(raw["teacher"], raw["distill_steps"], raw["distill_learning_rate"])
+    assert config.env.randomize_beliefs == raw["randomize_beliefs"] and config.env.to_dict() == raw["env"]
+    # every flat field found its branch: flattened back by FLAT_NAMES, the tree gives the file again
+    tree = json.loads(json.dumps(config.to_dict()))
+    flat = {name: tree[branch][field] for name, (branch, field) in FLAT_NAMES.items()}
+    assert dict(flat, env=tree["env"]) == raw
+    assert TrainConfig.from_dict(tree) == config
     trained = load_policy(data / "policy_2026-12-17.npz")
     assert trained.network == "deepsets" and trained.env.fusion_info_power == 4.0
     assert np.shape(jax.tree_util.tree_leaves(trained.params)[0])[0] == 2  # two seeds

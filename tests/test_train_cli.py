@@ -11,14 +11,15 @@ import pytest
 
 from conftest import interrupt_after
 from jaxclass import train
-from jaxclass.ppo import Phase, PPOConfig, checkpoint
+from jaxclass.ppo import Phase, checkpoint
 
-TINY = PPOConfig(phases=(Phase(4 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256, num_epochs=1,
-                 updates_per_chunk=1, network="deepsets")
+TINY = train.TrainConfig().with_flags(phases=(Phase(4 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256,
+                                      num_epochs=1, updates_per_chunk=1, network="deepsets")
 
 
 def _params(out):
-    return checkpoint.load(out / "checkpoint.npz", train.build(TINY, TINY.phases[0])[0](train.seed_keys(TINY, 0)))[0]
+    fresh = train.build(TINY, TINY.ppo.phases[0])[0]
+    return checkpoint.load(out / "checkpoint.npz", fresh(train.seed_keys(TINY, 0)))[0]
 
 
 @pytest.mark.slow
@@ -64,7 +65,7 @@ def _closing_table_of(run, monkeypatch=None):
 
 
 def test_closing_episodes_flag():
-    long_run = train.as_train_config(TINY.replace(phases=(Phase(2_000_000, 1, 2),)))
+    long_run = TINY.with_flags(phases=(Phase(2_000_000, 1, 2),))
     assert train.closing_episodes("auto", long_run) == 16 and train.closing_episodes("auto", TINY) == 0
     assert train.closing_episodes("3", TINY) == 3
     with pytest.raises(ValueError, match="--closing-episodes must be auto or an int"):
@@ -94,7 +95,7 @@ def _cli(*args):
 @pytest.mark.parametrize("args, needle", [
     (["--no-such-flag"], "unrecognized arguments"),
     (["--num-envs", "0"], "PPOConfig.num_envs must be in [1"),
-    (["--network", "transformer"], "PPOConfig.network must be one of"),
+    (["--network", "transformer"], "network must be one of"),
     (["--phases", "100:5:2"], "Phase.min_targets must be in [1, max_targets=2]"),
     (["--gamma", "1.5"], "PPOConfig.gamma"),
     (["--resume", "/nonexistent/run"], "--resume"),
@@ -111,7 +112,7 @@ def test_cli_config_file_and_flags(tmp_path):
     ap = train.make_parser()
     args = ap.parse_args(["--config", str(cfg), "--num-epochs", "2", "--phases", "1e5:1:4"])
     c = train.config_from_args(args, ap)
-    assert c.num_envs == 8 and c.num_epochs == 2 and c.phases == (Phase(100000, 1, 4),)
+    assert c.ppo.num_envs == 8 and c.ppo.num_epochs == 2 and c.ppo.phases == (Phase(100000, 1, 4),)
     cfg.write_text(json.dumps({"num_envz": 8}))
     with pytest.raises(SystemExit) as e:
         train.config_from_args(ap.parse_args(["--config", str(cfg)]), ap)
@@ -120,7 +121,7 @@ def test_cli_config_file_and_flags(tmp_path):
 
 @pytest.mark.slow
 def test_seeds_run_as_one_program(tmp_path):
-    config = TINY.replace(num_seeds=2, phases=(Phase(2 * 512, 1, 2),), network="single_target")  # small compile
+    config = TINY.with_flags(num_seeds=2, phases=(Phase(2 * 512, 1, 2),), network="single_target")  # small compile
     train.run(config, tmp_path, log=lambda *a, **k: None)
     rows = [json.loads(x) for x in (tmp_path / "metrics.jsonl").read_text().splitlines()]
     assert len(rows[0]["loss_per_seed"]) == 2 and rows[0]["loss_per_seed"][0] != rows[0]["loss_per_seed"][1]

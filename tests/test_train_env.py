@@ -25,7 +25,7 @@ def test_social_forces_and_a_network_config_from_train_to_evaluate_and_render(tm
     assert "environment: dynamics='social_forces'" in capsys.readouterr().out
     saved = json.loads((run / "config.json").read_text())
     assert saved["env"]["dynamics"] == "social_forces" and saved["env"]["social"]["v0"] == 3.0
-    assert saved["network_config"] == {**saved["network_config"], "num_heads": 2, "head_dim": 8}
+    assert saved["network"]["config"] == {**saved["network"]["config"], "num_heads": 2, "head_dim": 8}
     assert train.TrainConfig.from_dict(saved).env.social.v0 == 3.0
 
     trained = load_policy(run / "policy.npz")  # the header rebuilds the network and the environment
@@ -88,10 +88,18 @@ def test_config_file_with_env_and_a_network_change(tmp_path):
     cfg.write_text(json.dumps({"network": "deepsets", "env": {"arena_size": 40.0}}))
     ap = train.make_parser()
     c = train.config_from_args(ap.parse_args(["--config", str(cfg), "--env", "num_classes=3"]), ap)
-    assert c.network_config == nets.DeepSetsConfig()  # the preset's attention config was dropped
+    assert c.network.config == nets.DeepSetsConfig()  # the preset's attention config was dropped
     assert c.env.arena_size == 40.0 and c.env.num_classes == 3
     c2 = train.config_from_args(ap.parse_args(["--config", str(cfg), "--network", "lstm"]), ap)
-    assert c2.network_config == nets.LSTMConfig()
+    assert c2.network.config == nets.LSTMConfig()
+    # a file of the settings tree (a config.json as runs write it now): preset < file < flags < --net
+    tree = tmp_path / "tree.json"
+    tree.write_text(json.dumps({"ppo": {"gamma": 0.9, "num_envs": 32}, "network": {"config": {"num_heads": 2}},
+                                "run": {"seed": 8}}))
+    c3 = train.config_from_args(ap.parse_args(["--config", str(tree), "--num-envs", "16", "--net", "head_dim=8"]), ap)
+    assert (c3.ppo.gamma, c3.ppo.num_envs, c3.run.seed) == (0.9, 16, 8)
+    assert c3.network.config == nets.AttentionConfig(num_heads=2, head_dim=8)
+    assert c3.distill == train.PRESETS["default"].distill  # what the file leaves out: the preset's
 
 
 def test_flat_mlp_is_evaluated_only_at_its_target_count(tmp_path, capsys):

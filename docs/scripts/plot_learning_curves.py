@@ -11,6 +11,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+from jaxclass.train_config import TrainConfig  # noqa: E402
 
 
 def smooth(y, k=15):
@@ -31,7 +33,8 @@ def main() -> int:
         steps = np.array([c[0] for c in curve]) / 1e6
         for ax, i in zip(axes, (1, 2)):
             ax.plot(steps, smooth([c[i] for c in curve]) * (100 if i == 2 else 1), label=path.stem)
-        stages = [meta["config"].get("distill_steps", 0)] + [p["steps"] for p in meta["config"]["phases"]]
+        config = TrainConfig.from_dict(meta["config"])  # a card's config: the settings tree or the earlier flat format
+        stages = [config.distill.steps] + [p.steps for p in config.ppo.phases]
         ends = np.cumsum([s for s in stages if s])[:-1] / 1e6
         for e in ends:
             for ax in axes:

@@ -22,9 +22,9 @@ NETWORKS = {
 
 
 def check_network(name) -> None:
-    """`name` (the `PPOConfig.network` setting) names a network here."""
+    """`name` (the `TrainConfig.network.name` setting, `--network`) names a network here."""
     if not isinstance(name, str) or name not in NETWORKS:
-        raise ValueError(f"PPOConfig.network must be one of {sorted(NETWORKS)}, got {name!r}")
+        raise ValueError(f"network must be one of {sorted(NETWORKS)}, got {name!r}")
 
 
 def default_config(name: str):

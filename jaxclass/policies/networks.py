@@ -80,7 +80,7 @@ class NetworkPolicy:
 
 
 def teacher_policy(name: str):
-    """The policy a network is distilled from (`PPOConfig.teacher`): "handcrafted", or a shipped
+    """The policy a network is distilled from (`DistillConfig.teacher`, `--teacher`): "handcrafted", or a shipped
     policy (`jaxclass.pretrained`; its first training seed) acting on the observation alone.
 
     A shipped single-target network teaches *without* the sequential extension's memory: it works
@@ -96,7 +96,7 @@ def teacher_policy(name: str):
 
         return around_shipped()[0]
     if name not in pretrained.available():
-        raise ValueError(f"PPOConfig.teacher must be 'handcrafted', 'search' or a shipped policy "
+        raise ValueError(f"DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy "
                          f"({', '.join(pretrained.available())}), got {name!r}")
     trained = load_shipped(name)
     _, apply = nets.make(trained.network, trained.network_config)

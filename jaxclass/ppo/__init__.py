@@ -4,11 +4,11 @@ See docs/training.md. `make_trainer` builds the pure functions of one curriculum
 """
 
 from jaxclass.ppo.batch_apply import batch_apply
-from jaxclass.ppo.config import PRESETS, Phase, PPOConfig
+from jaxclass.ppo.config import DistillConfig, Phase, PPOConfig
 from jaxclass.ppo.gae import gae
 from jaxclass.ppo.kl_coef import update_kl_coef
 from jaxclass.ppo.loss import Batch, ppo_loss
 from jaxclass.ppo.trainer import Trainer, TrainState, make_optimizer, make_trainer
 
-__all__ = ["Batch", "PPOConfig", "PRESETS", "Phase", "TrainState", "Trainer", "batch_apply", "gae", "make_optimizer",
+__all__ = ["Batch", "DistillConfig", "PPOConfig", "Phase", "TrainState", "Trainer", "batch_apply", "gae", "make_optimizer",
            "make_trainer", "ppo_loss", "update_kl_coef"]

@@ -1,4 +1,4 @@
-"""Static settings of a PPO run (frozen, hashable) and the presets.
+"""Static settings of the learner (frozen, hashable): PPO and the distillation before it.
 
 Numbers from the paper's Table I are marked; the others are RLlib defaults or choices explained
 in docs/training.md.
@@ -32,7 +32,10 @@ class Phase:
 
 @dataclasses.dataclass(frozen=True)
 class PPOConfig:
-    network: str = "attention"
+    """The learner's settings: its curriculum (`phases`), batch shape, optimiser and PPO loss. What
+    network it trains, on which environment, from which seeds and after which distillation are
+    the other branches of `jaxclass.train_config.TrainConfig`."""
+
     phases: tuple = (Phase(96_000_000, 1, 12), Phase(32_000_000, 1, 6))  # paper §V-C
     num_envs: int = 250  # x rollout_steps = 16000 environment steps per update (Table I)
     rollout_steps: int = 64
@@ -52,35 +55,16 @@ class PPOConfig:
     vf_clip: float = 1000.0  # bound on each sample's squared value error (RLlib: vf_clip_param)
     kl_coef_init: float = 0.2  # RLlib kl_coeff
     kl_target: float = 0.01  # RLlib kl_target
-    randomize_beliefs: bool = True  # domain randomisation of initial beliefs (paper §V-C)
-    seed: int = 0
-    num_seeds: int = 1  # independent runs vmapped in one program
     updates_per_chunk: int = 5  # updates compiled as one lax.scan between host reports
-    # distillation of a teacher before PPO (jaxclass/ppo/distill.py; not in the paper, docs/training.md)
-    teacher: str = ""  # "" (none), "handcrafted" or a shipped policy name (jaxclass.pretrained)
-    distill_steps: int = 0  # environment steps of DAgger before the PPO phases (on phases[0]'s targets)
-    distill_learning_rate: float = 1e-3
 
     def __post_init__(self):
-        # the learner knows no network: the name is checked where networks are built
-        # (jaxclass.train_config.TrainConfig, jaxclass.nets.make)
-        if not isinstance(self.network, str) or not self.network:
-            raise ValueError(f"PPOConfig.network must be a network name, got {self.network!r}")
         if not isinstance(self.phases, tuple) or not self.phases or not all(isinstance(p, Phase) for p in self.phases):
             raise ValueError(f"PPOConfig.phases must be a non-empty tuple of Phase, got {self.phases!r}")
         check_int(self, "num_envs", 1, 10**7)
         check_int(self, "rollout_steps", 1, 10**6)
         check_int(self, "minibatch_size", 1, self.num_envs * self.rollout_steps, hi_name="num_envs * rollout_steps")
         check_int(self, "num_epochs", 1, 1000)
-        check_int(self, "seed", 0, 2**31 - 1)
-        check_int(self, "num_seeds", 1, 1000)
         check_int(self, "updates_per_chunk", 1, 10**6)
-        check_int(self, "distill_steps", 0, 10**13)
-        if not isinstance(self.teacher, str):
-            raise ValueError(f"PPOConfig.teacher must be a string, got {self.teacher!r}")
-        if self.distill_steps > 0 and not self.teacher:
-            raise ValueError("PPOConfig.teacher must name a policy when distill_steps > 0")
-        check_float(self, "distill_learning_rate", 0.0, math.inf, open_lo=True)
         for name in ("learning_rate", "max_grad_norm", "vf_clip", "kl_target"):
             check_float(self, name, 0.0, math.inf, open_lo=True)
         for name in ("ent_coef", "vf_coef", "kl_coef_init"):
@@ -90,8 +74,6 @@ class PPOConfig:
         check_float(self, "clip_eps", 0.0, 1.0, open_lo=True)
         check_choice(self, "lr_schedule", LR_SCHEDULES)
         check_float(self, "lr_end_factor", 0.0, 1.0)
-        if not isinstance(self.randomize_beliefs, bool):
-            raise ValueError(f"PPOConfig.randomize_beliefs must be a bool, got {self.randomize_beliefs!r}")
 
     @property
     def steps_per_update(self) -> int:
@@ -125,21 +107,28 @@ class PPOConfig:
         return settings.from_dict(cls, d)
 
 
-PRESETS = {
-    # the README's main job (issue 27): the recipe below, short. 1M steps of DAgger from the shipped
-    # single-target network, then 0.5M of PPO, on 1-10 targets: about 3 minutes on a 2-core CPU,
-    # and a policy that beats the handcrafted rule at 5 and 10 targets (the closing table says so)
-    "default": PPOConfig(phases=(Phase(500_000, 1, 10),), num_envs=64, rollout_steps=64, num_epochs=4,
-                         updates_per_chunk=10, vf_coef=0.05, lr_schedule="linear", teacher="single_target",
-                         distill_steps=1_000_000),
-    # PPO alone on 1-3 targets, 3M steps (the previous default: it learns visibly, slowly)
-    "ppo": PPOConfig(phases=(Phase(3_000_000, 1, 3),), num_envs=64, rollout_steps=64, num_epochs=4,
-                     updates_per_chunk=10),
-    "paper": PPOConfig(),
-    # the recipe (docs/training.md, "Recipe"): DAgger from the shipped single-target network, then PPO
-    # with a light value loss and a linearly decaying learning rate; about 30 minutes per seed on one
-    # CPU core (an Intel Xeon, two seeds side by side)
-    "distill": PPOConfig(phases=(Phase(8_000_000, 1, 12),), num_envs=64, rollout_steps=64, num_epochs=4,
-                         updates_per_chunk=10, vf_coef=0.05, lr_schedule="linear", teacher="single_target",
-                         distill_steps=3_000_000),
-}
+
+@dataclasses.dataclass(frozen=True)
+class DistillConfig:
+    """DAgger from a teacher before the PPO phases (jaxclass/ppo/distill.py; not in the paper,
+    docs/training.md): `steps` environment steps on the first phase's target counts, the teacher's
+    share of actions going from 1 to 0 over the first half."""
+
+    teacher: str = ""  # "" (none), "handcrafted" or a shipped policy name (jaxclass.pretrained)
+    steps: int = 0  # 0: no distillation
+    learning_rate: float = 1e-3
+
+    def __post_init__(self):
+        check_int(self, "steps", 0, 10**13)
+        if not isinstance(self.teacher, str):
+            raise ValueError(f"DistillConfig.teacher must be a string, got {self.teacher!r}")
+        if self.steps > 0 and not self.teacher:
+            raise ValueError("DistillConfig.teacher must name a policy when steps > 0 (--teacher with --distill-steps)")
+        check_float(self, "learning_rate", 0.0, math.inf, open_lo=True)
+
+    def to_dict(self) -> dict:
+        return settings.to_dict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "DistillConfig":
+        return settings.from_dict(cls, d)

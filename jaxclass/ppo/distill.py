@@ -29,7 +29,7 @@ import jax.numpy as jnp
 
 from jaxclass.ppo import distribution as dist
 from jaxclass.ppo.batch_apply import batch_apply
-from jaxclass.ppo.config import PPOConfig
+from jaxclass.ppo.config import DistillConfig, PPOConfig
 from jaxclass.ppo.collect import collect, episode_means, flatten
 from jaxclass.ppo.optimizer import make_distill_optimizer, minibatch_epochs
 from jaxclass.ppo.sharding import local_key, pmean
@@ -67,19 +67,20 @@ def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
     return total, {"loss": total, "bc_loss": bc, "nll": nll, "vf_loss": vf}
 
 
-def make_distiller(config: PPOConfig, env_params, reset: Callable, step_batch: Callable, apply: Callable,
+def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset: Callable, step_batch: Callable, apply: Callable,
                    net_init: Callable, obs_dim: int, teacher_init: Callable, teacher_act: Callable,
                    axis_name: str | None = None, num_shards: int = 1) -> Distiller:
-    """`axis_name`, `num_shards`: data parallel, as in `make_trainer`."""
-    if config.distill_steps <= 0:
-        raise ValueError("make_distiller needs PPOConfig.distill_steps > 0")
+    """`config`: the learner's batch shape, value loss and gradient clip; `distill`: the stage's
+    length and learning rate. `axis_name`, `num_shards`: data parallel, as in `make_trainer`."""
+    if distill.steps <= 0:
+        raise ValueError("make_distiller needs DistillConfig.steps > 0")
     check_shards(config, num_shards)
     n, t_len = config.num_envs // num_shards, config.rollout_steps
-    optimizer = make_distill_optimizer(config)
+    optimizer = make_distill_optimizer(config, distill)
     v_apply = batch_apply(apply)
     v_teacher_init = jax.vmap(teacher_init, in_axes=(0, 0, None))
     v_teacher_act = jax.vmap(teacher_act, in_axes=(0, 0, 0, None, 0))
-    beta_steps = 0.5 * config.distill_steps  # teacher share 1 -> 0 over the first half
+    beta_steps = 0.5 * distill.steps  # teacher share 1 -> 0 over the first half
 
     def init(key, params=None) -> DistillState:
         k_net, k_env, k_run = jax.random.split(key, 3)

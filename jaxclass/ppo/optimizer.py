@@ -40,9 +40,9 @@ def make_optimizer(config) -> optax.GradientTransformation:
     return clipped_adam(learning_rate(config), config.max_grad_norm)
 
 
-def make_distill_optimizer(config) -> optax.GradientTransformation:
-    """The distillation stage's optimiser: the same, at the constant `distill_learning_rate`."""
-    return clipped_adam(config.distill_learning_rate, config.max_grad_norm)
+def make_distill_optimizer(config, distill) -> optax.GradientTransformation:
+    """The distillation stage's optimiser: the same, at the constant `distill.learning_rate`."""
+    return clipped_adam(distill.learning_rate, config.max_grad_norm)
 
 
 def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer, config,

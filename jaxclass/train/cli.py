@@ -1,5 +1,5 @@
 """The command line of `python -m jaxclass.train`: flags, the run's config assembled from them
-(preset < --config file < PPOConfig flags < --env / --net), checks that exit 2 with the field
+(preset < --config file < flags < --env / --net, once), checks that exit 2 with the field
 and its allowed range, then processes and devices, the run and its closing table."""
 
 from __future__ import annotations
@@ -14,15 +14,15 @@ from pathlib import Path
 
 import jax
 
-from jaxclass import launch, nets, settings
+from jaxclass import launch, settings
 from jaxclass.policies import teacher_policy
-from jaxclass.ppo import PRESETS, Phase, PPOConfig, checkpoint
+from jaxclass.ppo import Phase, checkpoint
 from jaxclass.ppo.trainer import check_shards
 from jaxclass.sim import EnvParams
 from jaxclass.sim.classifier import check_observation_files
 from jaxclass.train.loop import CHECKPOINT, NonFiniteLoss, run
 from jaxclass.train.report import closing, closing_episodes
-from jaxclass.train_config import TrainConfig, assign_env, assign_net
+from jaxclass.train_config import FLAT_NAMES, PRESETS, NetworkSettings, TrainConfig, assign_env, assign_net, merge, nest
 
 DESCRIPTION = ("Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|distill|ppo|paper] "
                "[flags]`.")
@@ -53,8 +53,9 @@ def make_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m jaxclass.train", description=DESCRIPTION,
                                  formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     ap.add_argument("--preset", choices=sorted(PRESETS), default="default")
-    ap.add_argument("--config", type=Path, help="JSON file of TrainConfig fields (PPOConfig fields, \"env\": {EnvParams "
-                                                "fields}, \"network_config\": {network fields}); a config.json")
+    ap.add_argument("--config", type=Path, help="JSON file of TrainConfig settings: {\"ppo\": {...}, \"env\": {...}, "
+                                                "\"network\": {\"name\": ..., \"config\": {...}}, \"distill\": {...}, "
+                                                "\"run\": {...}} (a config.json; the earlier flat format too)")
     ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE",
                     help="set an EnvParams field, e.g. dynamics=social_forces, pose_library=lib.npz, social.v0=3 "
                          "(repeatable; target counts come from --phases)")
@@ -79,24 +80,35 @@ def make_parser() -> argparse.ArgumentParser:
     par.add_argument("--num-processes", type=int, help=f"processes in the job (or ${launch.ENV_NUM_PROCESSES})")
     par.add_argument("--process-id", type=int,
                      help=f"this process's index, 0 writes the run folder (or ${launch.ENV_PROCESS_ID})")
-    fields = ap.add_argument_group("PPOConfig fields (override preset and --config)")
-    for f in dataclasses.fields(PPOConfig):
-        flag = "--" + f.name.replace("_", "-")
-        if f.name == "phases":
-            fields.add_argument(flag, type=_parse_phases, help="STEPS:MIN:MAX[,STEPS:MIN:MAX...]")
+    fields = ap.add_argument_group("settings (override preset and --config; each sets TrainConfig.BRANCH.FIELD)")
+    for name, f in _flag_fields():
+        flag, where = "--" + name.replace("_", "-"), "TrainConfig.{}.{}".format(*FLAT_NAMES[name])
+        if name == "phases":
+            fields.add_argument(flag, type=_parse_phases, help=f"STEPS:MIN:MAX[,STEPS:MIN:MAX...] ({where})")
         elif f.type in ("bool", bool):
-            fields.add_argument(flag, type=_parse_bool, metavar="true|false")
+            fields.add_argument(flag, type=_parse_bool, metavar="true|false", help=where)
         elif f.type in ("int", int):
-            fields.add_argument(flag, type=int)
+            fields.add_argument(flag, type=int, help=where)
         elif f.type in ("float", float):
-            fields.add_argument(flag, type=float)
+            fields.add_argument(flag, type=float, help=where)
         else:
-            fields.add_argument(flag, type=str)
+            fields.add_argument(flag, type=str, help=where)
     return ap
 
 
+def _flag_fields():
+    """(flat name, dataclass field) of every setting with a flag (all of `FLAT_NAMES` but the
+    network's config, which --net sets field by field)."""
+    default, out = TrainConfig(), []
+    for name, (branch, field) in FLAT_NAMES.items():
+        if name != "network_config":
+            out.append((name, {f.name: f for f in dataclasses.fields(getattr(default, branch))}[field]))
+    return out
+
+
 def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
-    """preset < --config file < PPOConfig flags < --env / --net assignments."""
+    """The run's TrainConfig, assembled once as one dict: preset < --config file < flags, then the
+    --env / --net assignments on the environment and network config it names, then checked."""
     config = PRESETS[args.preset].to_dict()
     try:
         if args.config is not None:
@@ -105,35 +117,23 @@ def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
             except (OSError, json.JSONDecodeError) as err:
                 ap.error(f"--config {args.config}: {err}")
             if not isinstance(data, dict):
-                ap.error(f"--config {args.config}: must hold a JSON object of TrainConfig fields")
-            config = _with_network_change(config, data)
-        overrides = {f.name: getattr(args, f.name) for f in dataclasses.fields(PPOConfig)
-                     if getattr(args, f.name) is not None}
-        config = _with_network_change(config, overrides)
-        network = config.get("network", PPOConfig.network)
-        nets.check_network(network)
-        env, net = EnvParams.from_dict(config.get("env", {})), nets.config_from_dict(network, config.get("network_config"))
+                ap.error(f"--config {args.config}: must hold a JSON object of TrainConfig settings")
+            config = merge(config, nest(data))
+        flags = {name: getattr(args, name) for name, _ in _flag_fields() if getattr(args, name) is not None}
+        config = merge(config, nest(flags))
+        env, net = EnvParams.from_dict(config["env"]), settings.from_dict(NetworkSettings, config["network"])
         for text in args.env:
             env = assign_env(env, text)
+        net_config = net.config
         for text in args.net:
-            net = assign_net(net, text)
-        config = TrainConfig.from_dict(dict(config, env=env.to_dict(), network_config=settings.to_dict(net)))
-        if config.teacher and check_teacher:
-            teacher_policy(config.teacher)  # a clear error now rather than after the first compile
+            net_config = assign_net(net_config, text)
+        config = TrainConfig.from_dict(dict(config, env=env.to_dict(),
+                                            network={"name": net.name, "config": settings.to_dict(net_config)}))
+        if config.distill.teacher and check_teacher:
+            teacher_policy(config.distill.teacher)  # a clear error now rather than after the first compile
         return config
     except (ValueError, TypeError) as err:
         ap.error(str(err))
-
-
-def _with_network_change(base: dict, changes: dict) -> dict:
-    """`base` updated by `changes`; a change of network drops the old network's config (unless
-    `changes` gives one) and `env` changes merge field by field."""
-    out = {**base, **changes}
-    if "network" in changes and changes["network"] != base.get("network") and "network_config" not in changes:
-        out.pop("network_config", None)
-    if isinstance(base.get("env"), dict) and isinstance(changes.get("env"), dict):
-        out["env"] = {**base["env"], **changes["env"]}
-    return out
 
 
 def _check_flags(args, ap):
@@ -172,7 +172,7 @@ def _resumed_config(folder: Path, ap) -> TrainConfig:
 
 def _request_devices(args, ap, config) -> None:
     if args.cpu_devices == "auto":
-        launch.request_cpu_devices(launch.auto_cpu_devices(config.num_envs, config.minibatch_size))
+        launch.request_cpu_devices(launch.auto_cpu_devices(config.ppo.num_envs, config.ppo.minibatch_size))
         return
     try:
         n = int(args.cpu_devices)
@@ -190,9 +190,9 @@ def _start_jax(args, ap, config, job, check_teacher: bool) -> None:
     if job is not None:
         launch.initialize(*job)  # before any other JAX work
     try:
-        if config.teacher and check_teacher:
-            teacher_policy(config.teacher)  # the teacher's check, now that JAX may start
-        check_shards(config, jax.device_count())
+        if config.distill.teacher and check_teacher:
+            teacher_policy(config.distill.teacher)  # the teacher's check, now that JAX may start
+        check_shards(config.ppo, jax.device_count())
         check_observation_files(config.env)
     except (ValueError, TypeError) as err:  # ArtifactError included: a pose library or CNN weights file
         ap.error(str(err))
@@ -215,7 +215,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(str(err))
     if args.local_processes > 1:
         try:
-            check_shards(config, args.local_processes)
+            check_shards(config.ppo, args.local_processes)
         except ValueError as err:
             ap.error(f"{err} (--local-processes)")
         return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),

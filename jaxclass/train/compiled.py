@@ -18,7 +18,7 @@ from jax.sharding import PartitionSpec as P
 
 from jaxclass import nets
 from jaxclass.policies import as_stateful, teacher_policy
-from jaxclass.ppo import Phase, PPOConfig, make_trainer
+from jaxclass.ppo import DistillConfig, Phase, make_trainer
 from jaxclass.ppo.distill import DistillState, make_distiller
 from jaxclass.ppo.sharding import DATA, data_mesh, shard_stage, state_specs
 from jaxclass.ppo.trainer import TrainState
@@ -29,23 +29,23 @@ from jaxclass.train.warm_start import warm_started
 from jaxclass.train_config import TrainConfig, as_train_config
 
 
-def env_params_for(config: PPOConfig, phase: Phase) -> EnvParams:
+def env_params_for(config: TrainConfig, phase: Phase) -> EnvParams:
     """The environment that `config` trains on in `phase` (`TrainConfig.env_for`)."""
     return as_train_config(config).env_for(phase)
 
 
-def build(config: PPOConfig, phase: Phase):
+def build(config: TrainConfig, phase: Phase):
     """`(fresh, init, chunk)` of one PPO phase (see the module's docstring)."""
     # the PPO phases do not depend on the distillation settings: one compilation with or without them
-    return _build(as_train_config(config).replace(teacher="", distill_steps=0), phase, step_batch, jax.device_count())
+    return _build(as_train_config(config).replace(distill=DistillConfig()), phase, step_batch, jax.device_count())
 
 
-def build_distill(config: PPOConfig):
+def build_distill(config: TrainConfig):
     """`(fresh, chunk)` of the distillation stage."""
     return _build_distill(as_train_config(config), step_batch, jax.device_count())
 
 
-def build_stage(config: PPOConfig, stage: Stage):
+def build_stage(config: TrainConfig, stage: Stage):
     """`(fresh, init, chunk)` of any stage (`init` is None for distillation)."""
     if stage.is_distill:
         fresh, chunk = build_distill(config)
@@ -67,29 +67,29 @@ def _over_devices(num_devices: int, state_cls, fns: dict) -> dict:
 
 @functools.lru_cache(maxsize=4)
 def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
-    net = nets.make(config.network, config.network_config)  # the Network: the learner uses its batched form
-    net_init = warm_started(net.init, config.network_config)  # expert iteration: DAgger from a shipped policy
+    net = nets.make(config.network.name, config.network.config)  # the Network: the learner uses its batched form
+    net_init = warm_started(net.init, config.network.config)  # expert iteration: DAgger from a shipped policy
     env_params = env_params_for(config, distill_phase(config))
-    teacher_init, teacher_act = as_stateful(teacher_policy(config.teacher))
-    d = make_distiller(config, env_params, reset, env_step_batch, net, net_init, env_params.obs_dim,
+    teacher_init, teacher_act = as_stateful(teacher_policy(config.distill.teacher))
+    d = make_distiller(config.ppo, config.distill, env_params, reset, env_step_batch, net, net_init, env_params.obs_dim,
                        teacher_init, teacher_act, axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
     f = _over_devices(num_devices, DistillState, {
-        "fresh": (over_seeds(lambda k: d.init(k), config.num_seeds), (P(),), "state"),
-        "chunk": (over_seeds(d.update_chunk, config.num_seeds), ("state",), ("state", P()))})
+        "fresh": (over_seeds(lambda k: d.init(k), config.run.num_seeds), (P(),), "state"),
+        "chunk": (over_seeds(d.update_chunk, config.run.num_seeds), ("state",), ("state", P()))})
     return _host_args(f["fresh"]), f["chunk"]
 
 
 @functools.lru_cache(maxsize=16)
 def _build(config: TrainConfig, phase: Phase, env_step_batch, num_devices: int):
-    net = nets.make(config.network, config.network_config)  # the Network: the learner uses its batched form
+    net = nets.make(config.network.name, config.network.config)  # the Network: the learner uses its batched form
     env_params = env_params_for(config, phase)
     env_reset = reset
-    if config.network == "attention_team":  # a team of drones: the joint action, the team's observation
+    if config.network.name == "attention_team":  # a team of drones: the joint action, the team's observation
         env_reset, env_step_batch = learner_reset, jax.vmap(learner_step, in_axes=(0, 0, 0, None))
-    net_init = warm_started(net.init, config.network_config)
-    tr = make_trainer(config, env_params, env_reset, net, net_init, env_params.obs_dim, step_batch=env_step_batch,
+    net_init = warm_started(net.init, config.network.config)
+    tr = make_trainer(config.ppo, env_params, env_reset, net, net_init, env_params.obs_dim, step_batch=env_step_batch,
                       axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
-    s = config.num_seeds
+    s = config.run.num_seeds
     f = _over_devices(num_devices, TrainState, {
         "fresh": (over_seeds(lambda k: tr.init(k), s), (P(),), "state"),  # a new learner
         "fresh_on": (over_seeds(lambda k, params: tr.init(k, params), s), (P(), P()), "state"),  # new optimiser on params

@@ -16,12 +16,12 @@ import jax.numpy as jnp
 
 from jaxclass import files
 from jaxclass.policies import save_policy
-from jaxclass.ppo import PPOConfig, checkpoint
+from jaxclass.ppo import checkpoint
 from jaxclass.ppo.sharding import data_mesh, place, state_specs, to_host
 from jaxclass.sim.state import ADDED_FIELDS
 from jaxclass.train import compiled, report
 from jaxclass.train.stages import stage_at, stage_keys, stages_of
-from jaxclass.train_config import PHASE_FIELDS, as_train_config
+from jaxclass.train_config import PHASE_FIELDS, TrainConfig, as_train_config
 
 CHECKPOINT = "checkpoint.npz"
 POLICY = files.POLICY_FILE  # the final policy in the run folder
@@ -58,7 +58,7 @@ class _Rate:
         return (total_steps - self.steps_at_start) * self.num_seeds / (time.perf_counter() - self.t_start)
 
 
-def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=None,
+def run(config: TrainConfig, out: Path, resume: bool = False, log=print, on_chunk=None,
         stop_after: int | None = None) -> dict:
     """Train `config` into run folder `out` (or continue it). `on_chunk(state, phase_index,
     total_steps)` is called after every chunk (phase_index -1 during distillation). With
@@ -84,7 +84,7 @@ def run(config: PPOConfig, out: Path, resume: bool = False, log=print, on_chunk=
     _log_start(config, out, plan, log)
     save = functools.partial(_save, out, main_process)
     stop_at = None if stop_after is None else prog.total_updates + stop_after
-    rate = _Rate(config.num_seeds)
+    rate = _Rate(config.run.num_seeds)
     try:
         while prog.pos < len(plan):
             prog.state, prog.state_pos = _enter_stage(config, plan, prog), prog.pos
@@ -120,24 +120,25 @@ def _resumed(config, out: Path, plan, main_process: bool, log):
         path = out / METRICS
         lines = path.read_text().splitlines()[:prog.total_updates] if path.exists() else []
         path.write_text("".join(line + "\n" for line in lines))  # drop rows past the checkpoint
-    log(f"resuming {out} at {plan[prog.pos].label(len(config.phases))}, update {prog.total_updates}, "
+    log(f"resuming {out} at {plan[prog.pos].label(len(config.ppo.phases))}, update {prog.total_updates}, "
         f"{prog.total_steps:,} env steps")
     return prog
 
 
 def planned_steps(config, plan) -> int:
     """Env steps per seed that the stages in `plan` run (each stage rounds up to whole updates)."""
-    return sum(config.updates_in(s.phase) * config.steps_per_update for s in plan)
+    return sum(config.ppo.updates_in(s.phase) * config.ppo.steps_per_update for s in plan)
 
 
 def _log_start(config, out: Path, plan, log) -> None:
     total = planned_steps(config, plan)
     procs = f", {jax.process_count()} processes" if jax.process_count() > 1 else ""
-    log(f"jaxclass.train: {config.network} policy, {config.num_seeds} seed(s), {total:,} env steps "
-        f"in {len(config.phases)} phase(s){f' after distilling {config.teacher!r}' if config.distill_steps else ''}, "
-        f"{config.steps_per_update:,} steps/update; "
+    log(f"jaxclass.train: {config.network.name} policy, {config.run.num_seeds} seed(s), {total:,} env steps "
+        f"in {len(config.ppo.phases)} phase(s)"
+        f"{f' after distilling {config.distill.teacher!r}' if config.distill.steps else ''}, "
+        f"{config.ppo.steps_per_update:,} steps/update; "
         f"JAX {jax.__version__} on {jax.default_backend()} ({jax.device_count()} device(s){procs}); run folder {out}")
-    changed = {k: v for k, v in config.env.changed_fields().items() if k not in PHASE_FIELDS}
+    changed = {k: v for k, v in config.env.changed_fields().items() if k not in PHASE_FIELDS + ("randomize_beliefs",)}
     if changed:
         log("environment: " + ", ".join(f"{k}={v!r}" for k, v in changed.items()))
 
@@ -174,7 +175,7 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
     checkpoint saved and progress logged after each; `prog.state` is the latest state throughout.
     Returns whether `stop_at` stopped it."""
     _, _, chunk = compiled.build_stage(config, stage)
-    n_updates = config.updates_in(stage.phase)
+    n_updates = config.ppo.updates_in(stage.phase)
     total_planned = planned_steps(config, stages_of(config))
     while prog.update_in_stage < n_updates:
         t0 = time.perf_counter()
@@ -187,17 +188,18 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
         prog.state = new_ts
         for r in rows[:take]:
             prog.total_updates += 1
-            prog.total_steps += config.steps_per_update
+            prog.total_steps += config.ppo.steps_per_update
             r.update(update=prog.total_updates, phase=stage.checkpoint_index + 1,  # 0: distillation
-                     total_env_steps=prog.total_steps, steps_per_s=len(rows) * config.steps_per_update * config.num_seeds / dt)
+                     total_env_steps=prog.total_steps,
+                     steps_per_s=len(rows) * config.ppo.steps_per_update * config.run.num_seeds / dt)
         if main_process:
             with open(out / METRICS, "a") as f:
                 f.write("".join(json.dumps(r) + "\n" for r in rows[:take]))
         prog.update_in_stage += take
         save(prog.state, stage, prog)
-        steps_per_s = rate.after_chunk(take * config.steps_per_update, dt, prog.total_steps)
-        eta = (total_planned - prog.total_steps) * config.num_seeds / max(steps_per_s, 1e-9)
-        log(report.progress_line(stage, len(config.phases), rows[take - 1], prog.total_updates, prog.total_steps,
+        steps_per_s = rate.after_chunk(take * config.ppo.steps_per_update, dt, prog.total_steps)
+        eta = (total_planned - prog.total_steps) * config.run.num_seeds / max(steps_per_s, 1e-9)
+        log(report.progress_line(stage, len(config.ppo.phases), rows[take - 1], prog.total_updates, prog.total_steps,
                                  steps_per_s, eta), flush=True)
         if on_chunk is not None and main_process:
             on_chunk(prog.state, stage.checkpoint_index, prog.total_steps)
@@ -211,7 +213,7 @@ def _finish(config, out: Path, ts, main_process: bool, log) -> dict:
     params = to_host(ts.params)
     if not main_process:
         return {}
-    save_policy(out / POLICY, config.network, config.env.obs_dim, params, config.network_config,
+    save_policy(out / POLICY, config.network.name, config.env.obs_dim, params, config.network.config,
                 config.env.replace(randomize_beliefs=False))
     rows = [json.loads(line) for line in (out / METRICS).read_text().splitlines()]
     report.plot_learning_curve(rows, out / "learning_curve.png", config)

@@ -92,13 +92,13 @@ def plot_learning_curve(rows: list[dict], path: Path, config) -> None:
             ax.plot(xs[w - 1:], smooth, lw=2, label=f"running mean of {w} updates")
         edge = 0
         for stage in stages_of(config)[:-1]:
-            edge += config.updates_in(stage.phase) * config.steps_per_update
+            edge += config.ppo.updates_in(stage.phase) * config.ppo.steps_per_update
             ax.axvline(edge, color="grey", ls="--", lw=0.8)
         ax.set_xlabel("environment steps")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     axes[0].legend(loc="lower right")
-    fig.suptitle(f"PPO, {config.network} policy, {config.num_seeds} seed(s)")
+    fig.suptitle(f"PPO, {config.network.name} policy, {config.run.num_seeds} seed(s)")
     tmp = path.with_name(path.name + ".tmp.png")
     fig.savefig(tmp, dpi=100)
     plt.close(fig)
@@ -108,8 +108,8 @@ def plot_learning_curve(rows: list[dict], path: Path, config) -> None:
 def closing_episodes(text: str, config) -> int:
     """Episodes per count of the closing table from `--closing-episodes` (see its help)."""
     if text == "auto":
-        planned = sum(config.updates_in(p) * config.steps_per_update for p in config.phases)
-        return closing_table.EPISODES if planned + config.distill_steps >= 1_000_000 else 0
+        planned = sum(config.ppo.updates_in(p) * config.ppo.steps_per_update for p in config.ppo.phases)
+        return closing_table.EPISODES if planned + config.distill.steps >= 1_000_000 else 0
     try:
         n = int(text)
         if not 0 <= n <= 10_000:
@@ -122,7 +122,7 @@ def closing_episodes(text: str, config) -> int:
 def closing(config, out: Path, episodes: int, log=print) -> dict | None:
     """Print the closing table of the finished run in `out` and write its summary.json (one-drone
     networks; a team's run has its own evaluation, `evaluate --drones`)."""
-    if config.network == "attention_team":
+    if config.network.name == "attention_team":
         return None
     log(f"closing table: {episodes} episodes per count at {', '.join(map(str, closing_table.COUNTS))} targets ...",
         flush=True)

@@ -1,5 +1,5 @@
 """The stages of a training run, in order: an optional distillation (DAgger from a teacher,
-`TrainConfig.distill_steps` > 0) and then the PPO phases (`TrainConfig.phases`).
+`TrainConfig.distill.steps` > 0) and then the PPO phases (`TrainConfig.ppo.phases`).
 
 Each stage starts its learners and episodes from its own keys, `fold_in(PRNGKey(seed), tag)`
 split over the seeds. The tags are those every recorded run used, so the shipped policies'
@@ -24,7 +24,7 @@ DISTILL_KEY_TAG = 999
 @dataclasses.dataclass(frozen=True)
 class Stage:
     """One stage: `kind` (DISTILL or PPO), `index` (the PPO phase's position in
-    `TrainConfig.phases`; 0 for distillation), `phase` (its env steps and target counts)."""
+    `TrainConfig.ppo.phases`; 0 for distillation), `phase` (its env steps and target counts)."""
     kind: str
     index: int
     phase: Phase
@@ -47,14 +47,15 @@ class Stage:
 
 
 def distill_phase(config) -> Phase:
-    """The distillation stage as a phase: `distill_steps` on the first phase's target counts."""
-    return Phase(config.distill_steps, config.phases[0].min_targets, config.phases[0].max_targets)
+    """The distillation stage as a phase: `distill.steps` on the first phase's target counts."""
+    first = config.ppo.phases[0]
+    return Phase(config.distill.steps, first.min_targets, first.max_targets)
 
 
 def stages_of(config) -> tuple[Stage, ...]:
     """Every stage of `config`'s run, in the order they train."""
-    first = (Stage(DISTILL, 0, distill_phase(config)),) if config.distill_steps else ()
-    return first + tuple(Stage(PPO, i, p) for i, p in enumerate(config.phases))
+    first = (Stage(DISTILL, 0, distill_phase(config)),) if config.distill.steps else ()
+    return first + tuple(Stage(PPO, i, p) for i, p in enumerate(config.ppo.phases))
 
 
 def stage_at(config, checkpoint_index: int) -> Stage:
@@ -63,17 +64,17 @@ def stage_at(config, checkpoint_index: int) -> Stage:
         if stage.checkpoint_index == checkpoint_index:
             return stage
     raise ValueError(f"the checkpoint names stage {checkpoint_index}, which this config does not have "
-                     f"({len(config.phases)} phase(s), distillation {'on' if config.distill_steps else 'off'})")
+                     f"({len(config.ppo.phases)} phase(s), distillation {'on' if config.distill.steps else 'off'})")
 
 
 def stage_keys(config, stage: Stage) -> jax.Array:
-    """The keys that start `stage`, one per training seed (`config.num_seeds`)."""
-    base = jax.random.fold_in(jax.random.PRNGKey(config.seed), stage.key_tag)
-    return jax.random.split(base, config.num_seeds)
+    """The keys that start `stage`, one per training seed (`config.run.num_seeds`)."""
+    base = jax.random.fold_in(jax.random.PRNGKey(config.run.seed), stage.key_tag)
+    return jax.random.split(base, config.run.num_seeds)
 
 
 def seed_keys(config, phase_index: int) -> jax.Array:
     """`stage_keys` by checkpoint index (-1: distillation, else the PPO phase index)."""
     if phase_index < 0:
         return stage_keys(config, Stage(DISTILL, 0, distill_phase(config)))
-    return stage_keys(config, Stage(PPO, phase_index, config.phases[phase_index]))
+    return stage_keys(config, Stage(PPO, phase_index, config.ppo.phases[phase_index]))
