@@ -137,15 +137,16 @@ config.json) and the (branch, field) each sets."""
 def nest(d: dict) -> dict:
     """`d` as a dict of branches: branch dicts as they are, flat names (`FLAT_NAMES`) moved into their
     branch (over the branch dicts: a flag beats a file's section). Settings objects become dicts."""
+    is_branch = lambda key, value: key in SECTIONS and not (key == "network" and isinstance(value, str))
     out: dict = {}
     for key, value in d.items():
-        if key in SECTIONS and not (key == "network" and isinstance(value, str)):
+        if is_branch(key, value):
             out[key] = merge(out.get(key, {}), settings.to_dict(value))
         elif key not in FLAT_NAMES:
             raise ValueError(f"unknown TrainConfig field {key!r}; branches: {', '.join(SECTIONS)}; "
                              f"flat names: {', '.join(sorted(FLAT_NAMES))}")
     for key, value in d.items():
-        if key in FLAT_NAMES and not (key in SECTIONS and not isinstance(value, str)):
+        if not is_branch(key, value):  # a flat name ("network" as a string: the network's name)
             branch, field = FLAT_NAMES[key]
             out.setdefault(branch, {})[field] = settings.to_dict(value)
     return out
