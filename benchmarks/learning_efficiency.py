@@ -74,8 +74,8 @@ def measure(config, name: str, eval_at: list[int], targets: list[int], episodes:
             todo.pop(0)
         t_eval = time.perf_counter()
         wall = t_eval - t0 - eval_s[0]
-        tc = train.as_train_config(config)
-        res = evaluate_params(tc.network.name, ts.params, targets, episodes, eval_seed, tc.network.config, tc.env)
+        res = evaluate_params(config.network.name, ts.params, targets, episodes, eval_seed, config.network.config,
+                              config.env)
         eval_s[0] += time.perf_counter() - t_eval
         points.append({"env_steps": total_steps, "stage": "distill" if phase_i < 0 else f"phase {phase_i + 1}",
                        "train_wall_s": round(wall, 1), **res})

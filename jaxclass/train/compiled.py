@@ -26,23 +26,23 @@ from jaxclass.sim import EnvParams, reset, step_batch
 from jaxclass.sim.team import learner_reset, learner_step
 from jaxclass.train.stages import Stage, distill_phase
 from jaxclass.train.warm_start import warm_started
-from jaxclass.train_config import TrainConfig, as_train_config
+from jaxclass.train_config import TrainConfig
 
 
 def env_params_for(config: TrainConfig, phase: Phase) -> EnvParams:
     """The environment that `config` trains on in `phase` (`TrainConfig.env_for`)."""
-    return as_train_config(config).env_for(phase)
+    return config.env_for(phase)
 
 
 def build(config: TrainConfig, phase: Phase):
     """`(fresh, init, chunk)` of one PPO phase (see the module's docstring)."""
     # the PPO phases do not depend on the distillation settings: one compilation with or without them
-    return _build(as_train_config(config).replace(distill=DistillConfig()), phase, step_batch, jax.device_count())
+    return _build(config.replace(distill=DistillConfig()), phase, step_batch, jax.device_count())
 
 
 def build_distill(config: TrainConfig):
     """`(fresh, chunk)` of the distillation stage."""
-    return _build_distill(as_train_config(config), step_batch, jax.device_count())
+    return _build_distill(config, step_batch, jax.device_count())
 
 
 def build_stage(config: TrainConfig, stage: Stage):
