@@ -73,6 +73,32 @@ def test_warm_started_team_network_acts_as_independent_attention_copies():
         warm_started(init, nets.AttentionTeamConfig(init_from="lstm"))
 
 
+def test_pooled_critic_starts_as_the_mean_of_the_drones_values_and_sees_every_drone():
+    """critic="pooled": the same actor, a value that starts equal to the mean of the drones' values (its
+    output layer is zero) and, once trained, depends on the drones' codes jointly, not only on their mean."""
+    mean_cfg, pooled_cfg = nets.AttentionTeamConfig(), nets.AttentionTeamConfig(critic="pooled")
+    init_m, apply_m = nets.make("attention_team", mean_cfg)
+    init_p, apply_p = nets.make("attention_team", pooled_cfg)
+    pm, pp = init_m(jax.random.PRNGKey(3), TEAM.obs_dim), init_p(jax.random.PRNGKey(3), TEAM.obs_dim)
+    jax.tree_util.tree_map(np.testing.assert_array_equal, pm, {k: v for k, v in pp.items() if k != "critic"})
+    obs, _ = learner_reset(jax.random.PRNGKey(4), TEAM)
+    out_m, out_p = apply_m(pm, obs.features, obs.mask), apply_p(pp, obs.features, obs.mask)
+    for a, b in zip(out_m, out_p):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    # with a trained (non-zero) output layer the value moves, the actor does not, and the critic is a
+    # function of the set of drones (the same value for the drones in another order)
+    pp["critic"]["out"]["w"] = jnp.full_like(pp["critic"]["out"]["w"], 0.05)
+    mean, log_std, v = apply_p(pp, obs.features, obs.mask)
+    np.testing.assert_array_equal(np.asarray(mean), np.asarray(out_m[0]))
+    np.testing.assert_array_equal(np.asarray(log_std), np.asarray(out_m[1]))
+    assert abs(float(v) - float(out_m[2])) > 1e-3
+    np.testing.assert_allclose(float(apply_p(pp, obs.features[::-1], obs.mask[::-1])[2]), float(v), rtol=1e-5)
+    grad = jax.grad(lambda q: apply_p(q, obs.features, obs.mask)[2])(pp)
+    assert float(jnp.abs(grad["critic"]["hidden"]["w"]).sum()) > 0
+    with pytest.raises(ValueError, match="critic"):
+        nets.AttentionTeamConfig(critic="centralised")
+
+
 def test_a_team_warm_starts_from_a_trained_team_and_not_a_single_drone_network():
     """init_from=attention_team copies every block, the teammate block included (fine-tuning a team)."""
     from jaxclass.policies.networks import load_shipped
