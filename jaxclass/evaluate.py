@@ -8,8 +8,10 @@ A trained policy is a shipped one (`jaxclass.pretrained`: attention, deepsets, l
 single_target; `single_target_nearest` is the single-target network on the nearest unclassified
 target it sees, without the sequential memory: the distillation teacher) or a run folder of
 `python -m jaxclass.train` (its policy.npz); it acts with
-the mean of its Gaussian, and each training seed is evaluated on its own (mean and standard
-deviation across seeds; standard error across episodes). Metrics: % of targets classified at
+the mean of its Gaussian, and each training seed is evaluated on its own on the same episodes:
+a method's figures, curves over time included, are of each episode's mean over its seeds
+(standard error across episodes of that mean; standard deviation across seeds beside it;
+results written before 2026-12-17 kept the first seed's standard error and curves). Metrics: % of targets classified at
 `--time-s` (75 s), % classified with the *right* label at that time (`pct_correct_at_t`: what
 counts wherever the detector can be wrong, as with `--observation-model cnn`) and with a wrong
 one (`pct_misclassified_at_t`), % misclassified at the end, targets classified (and classified
@@ -128,23 +130,23 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
         t_index = min(params.max_steps, int(round(time_s / params.dt))) - 1
         key = cell_key(seed, dyn, n)
         for name, seeds in policies.items():
-            per_seed = []
+            runs = []  # one per training seed, on the same episodes
             for pol in seeds:
                 if params.num_drones > 1 or getattr(pol, "team", False):
                     out = run_team_episodes(key, pol, params, episodes, True, team_assignment(pol, assign))
                 else:
                     out = run_episodes(key, pol, params, episodes, True)
-                s = {k: np.asarray(v) for k, v in out.items()}
-                per_seed.append(cell_metrics(s["classified_series"], s["num_targets"], s["num_misclassified"],
-                                             s["observed_series"], t_index, s["misclassified_series"]))
-            pct = [m["pct_classified_at_t"] for m in per_seed]
-            right = [m["pct_correct_at_t"] for m in per_seed]
-            mean_of = lambda k: float(np.mean([m[k] for m in per_seed]))
-            agg = dict(per_seed[0], pct_classified_at_t=float(np.mean(pct)),
-                       pct_classified_at_t_seed_std=float(np.std(pct)), seeds=len(per_seed),
-                       pct_correct_at_t=float(np.mean(right)), pct_correct_at_t_seed_std=float(np.std(right)),
-                       pct_misclassified_at_t=mean_of("pct_misclassified_at_t"),
-                       pct_misclassified=mean_of("pct_misclassified"))
+                runs.append({k: np.asarray(v) for k, v in out.items()})
+            per_seed = [cell_metrics(s["classified_series"], s["num_targets"], s["num_misclassified"],
+                                     s["observed_series"], t_index, s["misclassified_series"]) for s in runs]
+            # the method's figures: each episode's mean over the seeds (the episodes are the same), so the
+            # curves and standard errors are of the seeds' mean, as the % figures are
+            seed_mean = lambda k: np.mean([s[k] for s in runs], axis=0)
+            agg = cell_metrics(seed_mean("classified_series"), runs[0]["num_targets"], seed_mean("num_misclassified"),
+                               seed_mean("observed_series"), t_index, seed_mean("misclassified_series"))
+            agg.update(pct_classified_at_t_seed_std=float(np.std([m["pct_classified_at_t"] for m in per_seed])),
+                       seeds=len(per_seed),
+                       pct_correct_at_t_seed_std=float(np.std([m["pct_correct_at_t"] for m in per_seed])))
             if params.num_drones > 1:
                 agg["drones"], agg["assign"] = params.num_drones, team_assignment(seeds[0], assign)
             results["methods"].setdefault(name, {}).setdefault(dyn, {})[str(n)] = agg

@@ -163,3 +163,26 @@ def test_cells_are_keyed_by_content_not_by_their_place_in_the_grid():
     keys = [evaluate.cell_key(*c) for c in [(5, "constant_velocity", 4), (6, "constant_velocity", 4),
                                              (5, "social_forces", 4), (5, "constant_velocity", 3)]]
     assert len({tuple(np.asarray(jax.random.key_data(k)).ravel()) for k in keys}) == 4
+
+
+def test_a_two_seed_method_reports_the_seeds_mean_curves_and_standard_error():
+    """A method of two "seeds" (here two rules) on the same episodes: its %, curves and standard error are
+    those of each episode's mean over the seeds, cross-checked against the two run alone."""
+    env = EnvParams(max_steps=60)
+    r = evaluate.evaluate({"both": [handcrafted, random_policy], "h": [handcrafted], "r": [random_policy]}, [3],
+                          ["constant_velocity"], "first_order", 6, 11, 10.0, log=lambda *a, **k: None, env=env)
+    both, h, rnd = (r["methods"][m]["constant_velocity"]["3"] for m in ("both", "h", "r"))
+    assert h["pct_classified_at_t"] != rnd["pct_classified_at_t"]  # the check means something
+    assert both["seeds"] == 2
+    assert both["pct_classified_at_t"] == pytest.approx((h["pct_classified_at_t"] + rnd["pct_classified_at_t"]) / 2)
+    for k in ("classified_over_time", "correct_over_time", "observed_over_time"):
+        np.testing.assert_allclose(both[k], (np.array(h[k]) + np.array(rnd[k])) / 2)
+    assert both["pct_classified_at_t_seed_std"] == pytest.approx(
+        abs(h["pct_classified_at_t"] - rnd["pct_classified_at_t"]) / 2)
+    params = env.replace(min_targets=3, max_targets=3, randomize_beliefs=False)
+    key = evaluate.cell_key(11, "constant_velocity", 3)
+    t = int(round(10.0 / params.dt)) - 1
+    frac = [np.asarray(run_episodes(key, p, params, 6, True)["classified_series"])[:, t] / 3
+            for p in (handcrafted, random_policy)]
+    mean = (frac[0] + frac[1]) / 2
+    assert both["pct_classified_at_t_stderr"] == pytest.approx(100 * np.std(mean, ddof=1) / np.sqrt(6))
