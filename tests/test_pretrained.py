@@ -1,5 +1,6 @@
 """Shipped policies: files round-trip, mismatches fail loudly, and each still does its job."""
 
+import dataclasses
 import json
 
 import jax
@@ -97,3 +98,28 @@ def test_shipped_policy_still_classifies(name):
     print(f"{name}: {pct:.1f}% classified, {wrong:.1f}% wrong")
     assert pct >= THRESHOLDS[name], f"{name}: {pct:.1f}% classified, below {THRESHOLDS[name]}%"
     assert wrong < 5.0
+
+
+def test_a_cards_operating_point_is_set_on_top_of_the_training_environment(monkeypatch):
+    """`operating_point` (environment fields chosen after training) reaches the environment a shipped
+    policy is run with; a field EnvParams lacks, or a value out of range, is an error naming the card."""
+    from jaxclass.files import ArtifactError
+    from jaxclass.policies.networks import load_policy, load_shipped, operating_env
+
+    for name in pretrained.available():
+        point = pretrained.card(name).get("operating_point", {})
+        recorded = load_policy(pretrained.policy_path(name)).env
+        loaded = load_shipped(name).env
+        for field in {f.name for f in dataclasses.fields(EnvParams)} - {"randomize_beliefs"}:
+            want = point.get(field, getattr(recorded, field)) if recorded is not None else None
+            assert recorded is None or getattr(loaded, field) == want, (name, field)
+    assert load_shipped("attention_cnn").env.fusion_info_power == 6.0  # the shipped one's (trained with 4)
+    env = EnvParams(fusion_pool="mean")
+    for point, match in (({"fusion_info_power": 6.0}, None), ({"no_such_field": 1}, "operating_point must map"),
+                         ({"fusion_info_power": -1.0}, "fusion_info_power")):
+        monkeypatch.setattr(pretrained, "card", lambda name, directory=None, p=point: {"operating_point": p})
+        if match is None:
+            assert operating_env("x", env) == env.replace(fusion_info_power=6.0)
+        else:
+            with pytest.raises(ArtifactError, match=match):
+                operating_env("x", env)

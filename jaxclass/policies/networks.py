@@ -154,4 +154,22 @@ def load_shipped(name: str) -> TrainedPolicy:
                                        "env": config.get("env")}, f"shipped policy {name!r}")
         trained = TrainedPolicy(network, network_config, params, env)
     env = None if trained.env is None else trained.env.replace(randomize_beliefs=False)
-    return TrainedPolicy(trained.network, trained.network_config, trained.params, env)
+    return TrainedPolicy(trained.network, trained.network_config, trained.params, operating_env(name, env))
+
+
+def operating_env(name: str, env: EnvParams | None) -> EnvParams | None:
+    """The environment shipped policy `name` is run with: the one it trained on, with its card's
+    `operating_point` (environment fields chosen on held-out episodes after training, e.g. the
+    mean pool's `fusion_info_power`, docs/perception.md) set on top; `--env` still overrides it.
+    A field the environment does not have, or a value out of its range, is an ArtifactError
+    naming the card."""
+    point = pretrained.card(name).get("operating_point")
+    if not point or env is None:
+        return env
+    if not isinstance(point, dict) or set(point) - {f.name for f in dataclasses.fields(EnvParams)}:
+        raise files.ArtifactError(f"shipped policy {name!r}: its card's operating_point must map EnvParams fields to "
+                                  f"values, got {point!r}")
+    try:
+        return env.replace(**point)
+    except (TypeError, ValueError) as err:
+        raise files.ArtifactError(f"shipped policy {name!r}: its card's operating_point: {err}") from None
