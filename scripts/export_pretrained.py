@@ -55,7 +55,9 @@ def main(argv=None) -> int:
         ap.error("the runs differ in more than their seed: not one policy")
     config = dict(configs[0], run=dict(configs[0]["run"], num_seeds=sum(c["run"]["num_seeds"] for c in configs)))
     starts = [{f: c["network"]["config"].get(f) for f in warm} for c in configs]  # seed above: the first run's
-    if any(Path(str(s["init_from"] or "")).is_dir() for s in starts):  # a run folder on this machine: not a
+    # a warm start from a run folder on this machine is not reproducible elsewhere: blanked (a network
+    # without warm starts, e.g. lstm, has no init_from at all; and Path("") is ".", a folder)
+    if any(s["init_from"] and Path(str(s["init_from"])).is_dir() for s in starts):
         config["network"] = dict(config["network"], config=dict(config["network"]["config"], init_from="", init_seed=0))
     if args.pose_library is not None:
         from jaxclass.sim.pose_library import load_library
