@@ -3,6 +3,7 @@
 # only; ft40 = each of its seeds + PPO on 1-40 targets (the recipe's learner, lr 1e-4 -> 0 linear), 2 seeds:
 #   python -m jaxclass.train --preset distill --network attention --net init_from=attention --net init_seed=S \
 #     --teacher '' --distill-steps 0 --phases N:1:40 --learning-rate 1e-4 --seed 81S --cpu-cores S
+# (N = 2,000,000 chosen from the first minute's speed, ~950 env steps/s per core: 2,002,944 steps, 38 min per seed)
 # Held-out set nobody has looked at: seed 9990, 40 episodes per cell, 5/10/20/40 targets, both dynamics,
 # content-keyed, first-order drone, synthetic model, % classified at 75 s, mean of 2 seeds.
 # Ship rule: ft40 replaces `attention` iff (a) >= attention + 2 points at 20 and at 40 constant-velocity targets,
