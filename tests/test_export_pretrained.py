@@ -2,7 +2,6 @@
 
 import dataclasses
 import json
-import sys
 from pathlib import Path
 
 import jax
@@ -13,9 +12,7 @@ from jaxclass import files, nets, pretrained
 from jaxclass.features import NUM_FEATURES
 from jaxclass.policies import save_policy
 from jaxclass.train_config import NetworkSettings, RunSettings, TrainConfig
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
-import export_pretrained  # noqa: E402
+from scripts import export_pretrained
 
 
 def _run_folder(path: Path, network: str, seed: int, network_config=None) -> None:
