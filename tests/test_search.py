@@ -113,3 +113,27 @@ def test_expert_iteration_pieces_the_search_teacher_and_the_warm_start():
         np.testing.assert_array_equal(np.asarray(a), np.asarray(b)[1])
     with pytest.raises(ValueError, match="init_seed"):
         NET_CONFIG.__class__(init_from="attention", init_seed=-1)
+
+
+def test_the_search_teachers_settings_reach_it_and_bad_ones_name_the_field():
+    """`--teacher search --teacher-setting samples=8`: the DAgger teacher is the search with those fields (a cheaper
+    search labels more steps per second); a field that is not a setting, or settings for another teacher, fail
+    with the flag and the field named, before anything compiles."""
+    from jaxclass.policies.networks import teacher_policy
+    from jaxclass.ppo import DistillConfig
+    from jaxclass.train import config_from_args, make_parser
+
+    teacher = teacher_policy("search", ("samples=8", "horizon=12", "perturb_steps=6"))
+    assert (teacher.samples, teacher.horizon, teacher.perturb_steps, teacher.noise) == (8, 12, 6, 0.3)
+    with pytest.raises(ValueError, match="--teacher-setting.*no field 'net_params'.*samples"):
+        teacher_policy("search", ("net_params=1",))
+    with pytest.raises(ValueError, match="Search.horizon"):
+        teacher_policy("search", ("horizon=0",))
+    with pytest.raises(ValueError, match="teacher_settings.*'handcrafted'"):
+        DistillConfig(teacher="handcrafted", steps=10, teacher_settings=("samples=8",))
+    ap = make_parser()
+    args = ap.parse_args(["--teacher", "search", "--distill-steps", "4096", "--teacher-setting", "samples=8",
+                          "--teacher-setting", "horizon=12"])
+    config = config_from_args(args, ap)
+    assert config.distill.teacher_settings == ("samples=8", "horizon=12")
+    assert type(config).from_dict(config.to_dict()) == config  # config.json keeps them

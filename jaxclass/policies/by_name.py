@@ -42,13 +42,11 @@ def search_policies(search_texts: list[str] = ()) -> NamedPolicy:
     """`search`: the search (`jaxclass.policies.search`) around each training seed of the shipped
     attention policy, its settings from `--search FIELD=VALUE` assignments (a PolicySpecError
     names the flag and the field)."""
-    from jaxclass.policies.search import PRIOR, around_shipped
+    from jaxclass.policies.search import PRIOR, around_shipped, with_settings
 
     policies = around_shipped(PRIOR)
     try:
-        first = policies[0]
-        for text in search_texts:
-            first = settings.assign(first, text, "--search")
+        first = with_settings(policies[0], search_texts, "--search")
     except ValueError as err:
         raise PolicySpecError(str(err)) from None
     changes = {f.name: getattr(first, f.name) for f in dataclasses.fields(first) if f.name not in ("apply", "net_params")}

@@ -79,9 +79,11 @@ class NetworkPolicy:
         return mean_action(self.apply, self.params, obs.features, obs.mask)
 
 
-def teacher_policy(name: str):
-    """The policy a network is distilled from (`DistillConfig.teacher`, `--teacher`): "handcrafted", or a shipped
-    policy (`jaxclass.pretrained`; its first training seed) acting on the observation alone.
+def teacher_policy(name: str, search_settings: tuple = ()):
+    """The policy a network is distilled from (`DistillConfig.teacher`, `--teacher`): "handcrafted", "search"
+    (around the shipped attention policy's first seed, with `search_settings`: FIELD=VALUE texts,
+    `DistillConfig.teacher_settings`), or a shipped policy (`jaxclass.pretrained`; its first training seed)
+    acting on the observation alone.
 
     A shipped single-target network teaches *without* the sequential extension's memory: it works
     on the nearest unclassified target it sees. DAgger labels the student's own states, and a
@@ -89,12 +91,15 @@ def teacher_policy(name: str):
     cannot read from its observation (measured: distillation from the sequential teacher diverged,
     bc loss 0.15 -> 1.5 once the student flew; docs/training.md). Memoryless, it is also the better
     policy (99.2 / 87.4 / 52.0% classified at 5 / 10 / 20 targets against 97.6 / 81.4 / 48.5%)."""
+    if search_settings and name != "search":
+        raise ValueError(f"teacher settings ({', '.join(search_settings)}) are the 'search' teacher's; "
+                         f"the teacher is {name!r}")
     if name == "handcrafted":
         return handcrafted
     if name == "search":  # expert iteration: the search around the shipped attention policy (its first seed)
-        from jaxclass.policies.search import around_shipped
+        from jaxclass.policies.search import around_shipped, with_settings
 
-        return around_shipped()[0]
+        return with_settings(around_shipped()[0], search_settings, "--teacher-setting")
     if name not in pretrained.available():
         raise ValueError(f"DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy "
                          f"({', '.join(pretrained.available())}), got {name!r}")

@@ -125,3 +125,19 @@ def around_shipped(name: str = PRIOR, **settings) -> list[Search]:
     seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
     return [Search(apply, jax.tree_util.tree_map(lambda x, i=i: x[i], trained.params), **settings)
             for i in range(seeds)]
+
+
+SETTINGS = ("samples", "horizon", "perturb_steps", "noise", "replan", "gamma", "bootstrap")  # the fields a user sets
+
+
+def with_settings(search: Search, texts, flag: str) -> Search:
+    """`search` with `FIELD=VALUE` texts applied in order (`--search`, `--teacher-setting`); a
+    ValueError names `flag`, the field and the settable ones (the prior's network is not one)."""
+    from jaxclass import settings
+
+    for text in texts:
+        field = settings.parse_assignment(text, flag)[0][0]
+        if field not in SETTINGS:
+            raise ValueError(f"{flag}: Search has no field {field!r} to set; settable: {', '.join(SETTINGS)}")
+        search = settings.assign(search, text, flag)
+    return search

@@ -114,14 +114,23 @@ class DistillConfig:
     docs/training.md): `steps` environment steps on the first phase's target counts, the teacher's
     share of actions going from 1 to 0 over the first half."""
 
-    teacher: str = ""  # "" (none), "handcrafted" or a shipped policy name (jaxclass.pretrained)
+    teacher: str = ""  # "" (none), "handcrafted", "search" or a shipped policy name (jaxclass.pretrained)
     steps: int = 0  # 0: no distillation
     learning_rate: float = 1e-3
+    # FIELD=VALUE settings of the "search" teacher (jaxclass.policies.search.Search, e.g. "samples=8"):
+    # a cheaper search labels more steps per second (docs/search.md, "What it costs")
+    teacher_settings: tuple = ()
 
     def __post_init__(self):
         check_int(self, "steps", 0, 10**13)
         if not isinstance(self.teacher, str):
             raise ValueError(f"DistillConfig.teacher must be a string, got {self.teacher!r}")
+        if not isinstance(self.teacher_settings, tuple) or not all(isinstance(t, str) for t in self.teacher_settings):
+            raise ValueError(f"DistillConfig.teacher_settings must be a tuple of FIELD=VALUE strings, "
+                             f"got {self.teacher_settings!r}")
+        if self.teacher_settings and self.teacher != "search":
+            raise ValueError(f"DistillConfig.teacher_settings set the 'search' teacher's fields "
+                             f"(--teacher-setting); the teacher is {self.teacher!r}")
         if self.steps > 0 and not self.teacher:
             raise ValueError("DistillConfig.teacher must name a policy when steps > 0 (--teacher with --distill-steps)")
         check_float(self, "learning_rate", 0.0, math.inf, open_lo=True)

@@ -85,6 +85,9 @@ def make_parser() -> argparse.ArgumentParser:
         flag, where = "--" + name.replace("_", "-"), "TrainConfig.{}.{}".format(*FLAT_NAMES[name])
         if name == "phases":
             fields.add_argument(flag, type=_parse_phases, help=f"STEPS:MIN:MAX[,STEPS:MIN:MAX...] ({where})")
+        elif name == "teacher_setting":
+            fields.add_argument(flag, action="append", metavar="FIELD=VALUE",
+                                help=f"a setting of --teacher search, e.g. samples=8 (repeatable; {where})")
         elif f.type in ("bool", bool):
             fields.add_argument(flag, type=_parse_bool, metavar="true|false", help=where)
         elif f.type in ("int", int):
@@ -120,6 +123,8 @@ def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
                 ap.error(f"--config {args.config}: must hold a JSON object of TrainConfig settings")
             config = merge(config, nest(data))
         flags = {name: getattr(args, name) for name, _ in _flag_fields() if getattr(args, name) is not None}
+        if "teacher_setting" in flags:
+            flags["teacher_setting"] = tuple(flags["teacher_setting"])
         config = merge(config, nest(flags))
         env, net = EnvParams.from_dict(config["env"]), settings.from_dict(NetworkSettings, config["network"])
         for text in args.env:
@@ -130,7 +135,7 @@ def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
         config = TrainConfig.from_dict(dict(config, env=env.to_dict(),
                                             network={"name": net.name, "config": settings.to_dict(net_config)}))
         if config.distill.teacher and check_teacher:
-            teacher_policy(config.distill.teacher)  # a clear error now rather than after the first compile
+            teacher_policy(config.distill.teacher, config.distill.teacher_settings)  # a clear error now, not after compiling
         return config
     except (ValueError, TypeError) as err:
         ap.error(str(err))
@@ -191,7 +196,7 @@ def _start_jax(args, ap, config, job, check_teacher: bool) -> None:
         launch.initialize(*job)  # before any other JAX work
     try:
         if config.distill.teacher and check_teacher:
-            teacher_policy(config.distill.teacher)  # the teacher's check, now that JAX may start
+            teacher_policy(config.distill.teacher, config.distill.teacher_settings)  # the check, now that JAX may start
         check_shards(config.ppo, jax.device_count())
         check_observation_files(config.env)
     except (ValueError, TypeError) as err:  # ArtifactError included: a pose library or CNN weights file

@@ -70,7 +70,7 @@ def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
     net = nets.make(config.network.name, config.network.config)  # the Network: the learner uses its batched form
     net_init = warm_started(net.init, config.network.config)  # expert iteration: DAgger from a shipped policy
     env_params = env_params_for(config, distill_phase(config))
-    teacher_init, teacher_act = as_stateful(teacher_policy(config.distill.teacher))
+    teacher_init, teacher_act = as_stateful(teacher_policy(config.distill.teacher, config.distill.teacher_settings))
     d = make_distiller(config.ppo, config.distill, env_params, reset, env_step_batch, net, net_init, env_params.obs_dim,
                        teacher_init, teacher_act, axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
     f = _over_devices(num_devices, DistillState, {
