@@ -186,3 +186,24 @@ def test_a_two_seed_method_reports_the_seeds_mean_curves_and_standard_error():
             for p in (handcrafted, random_policy)]
     mean = (frac[0] + frac[1]) / 2
     assert both["pct_classified_at_t_stderr"] == pytest.approx(100 * np.std(mean, ddof=1) / np.sqrt(6))
+
+
+def test_run_folders_of_the_same_name_are_told_apart_and_one_listed_twice_is_an_error(tmp_path):
+    """runs/ft40/s0 and runs/sd/s0 are two methods (results are keyed by name: one silently replaced the other
+    before), named by the shortest path tails that differ; a policy listed twice is a clear error."""
+    from jaxclass import nets
+    from jaxclass.policies import save_policy
+    from jaxclass.policies.by_name import PolicySpecError, resolve_policies
+
+    init, _ = nets.make("deepsets")
+    params = jax.tree_util.tree_map(lambda x: np.asarray(x)[None], init(jax.random.PRNGKey(0), EnvParams().obs_dim))
+    runs = [tmp_path / "a" / "s0", tmp_path / "b" / "s0", tmp_path / "b" / "s1", tmp_path / "x" / "a" / "s9",
+            tmp_path / "y" / "a" / "s9"]
+    for run in runs:
+        run.mkdir(parents=True)
+        save_policy(run / "policy.npz", "deepsets", EnvParams().obs_dim, params)
+    names = [p.name for p in resolve_policies(",".join(["handcrafted"] + [str(r) for r in runs]))]
+    assert names == ["handcrafted", "a/s0", "b/s0", "s1", "x/a/s9", "y/a/s9"]
+    for spec, twice in ((f"{runs[0]},{tmp_path}/b/../a/s0", "'s0' twice"), ("handcrafted,handcrafted", "'handcrafted'")):
+        with pytest.raises(PolicySpecError, match=twice):
+            resolve_policies(spec)

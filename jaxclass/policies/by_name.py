@@ -59,7 +59,7 @@ def resolve_policies(spec: str, search_texts: list[str] = ()) -> list[NamedPolic
     names = [s for s in spec.split(",") if s]
     if search_texts and SEARCH not in names:
         raise PolicySpecError("--search sets the search's fields: add 'search' to --policy")
-    out = []
+    out, folders = [], {}
     for name in names:
         if name == SEARCH:
             out.append(search_policies(search_texts))
@@ -83,10 +83,30 @@ def resolve_policies(spec: str, search_texts: list[str] = ()) -> list[NamedPolic
                 trained = load_policy(Path(name) / POLICY_FILE)
             except ArtifactError as err:
                 raise PolicySpecError(f"--policy: {err} (a run folder has policy.npz once its training ended)")
+            folders[len(out)] = Path(name).resolve()
             name = Path(name).name
         out.append(NamedPolicy(name, trained.policies(), trained.env,
                                getattr(trained.network_config, "max_targets", None)))
-    return out
+    return _told_apart(out, folders)
+
+
+def _told_apart(named: list[NamedPolicy], folders: dict) -> list[NamedPolicy]:
+    """`named` with every run folder named by as many of its path's last parts as tell it from the
+    others (runs/ft40/s0 and runs/sd/s0 become ft40/s0 and sd/s0: the results are keyed by name, and
+    one would silently replace the other); a policy listed twice is a PolicySpecError."""
+    paths = {i: folders.get(i, Path(p.name)) for i, p in enumerate(named)}
+    for i, path in paths.items():
+        twice = [j for j in paths if j != i and paths[j] == path]
+        if twice:
+            raise PolicySpecError(f"--policy names {named[i].name!r} twice")
+    parts = dict.fromkeys(folders, 1)
+    while True:
+        names = [("/".join(folders[i].parts[-parts[i]:]) if i in folders else p.name) for i, p in enumerate(named)]
+        clash = [i for i in folders if names.count(names[i]) > 1 and parts[i] < len(folders[i].parts)]
+        if not clash:
+            return [dataclasses.replace(p, name=n) for p, n in zip(named, names)]
+        for i in clash:
+            parts[i] += 1
 
 
 def policies_by_name(spec: str) -> dict:
