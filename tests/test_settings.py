@@ -94,7 +94,7 @@ def test_train_config_is_one_tree_of_settings_round_trip():
     d = json.loads(json.dumps(config.to_dict()))
     assert list(d) == ["ppo", "env", "network", "distill", "run"]
     assert d["env"]["dynamics"] == "goal_walkers" and d["network"]["config"]["num_heads"] == 2
-    assert d["distill"] == {"teacher": "single_target", "steps": 3_000_000, "learning_rate": 1e-3}
+    assert d["distill"] == {"teacher": "single_target", "steps": 3_000_000, "learning_rate": 1e-3, "teacher_settings": []}
     assert "network" not in d["ppo"] and "seed" not in d["ppo"] and "teacher" not in d["ppo"]  # the learner only
     back = TrainConfig.from_dict(d)
     assert back == config and hash(back) == hash(config)
@@ -196,7 +196,7 @@ def test_files_of_todays_format_still_load():
     # every flat field found its branch: flattened back by FLAT_NAMES, the tree gives the file again
     tree = json.loads(json.dumps(config.to_dict()))
     flat = {name: tree[branch][field] for name, (branch, field) in FLAT_NAMES.items()}
-    assert dict(flat, env=tree["env"]) == raw
+    assert dict(flat, env=tree["env"]) == dict(raw, teacher_setting=[])  # a field added since keeps its default
     assert TrainConfig.from_dict(tree) == config
     trained = load_policy(data / "policy_2026-12-17.npz")
     assert trained.network == "deepsets" and trained.env.fusion_info_power == 4.0
