@@ -42,14 +42,14 @@ def search_policies(search_texts: list[str] = ()) -> NamedPolicy:
     """`search`: the search (`jaxclass.policies.search`) around each training seed of the shipped
     attention policy, its settings from `--search FIELD=VALUE` assignments (a PolicySpecError
     names the flag and the field)."""
-    from jaxclass.policies.search import PRIOR, around_shipped, with_settings
+    from jaxclass.policies.search import PRIOR, SETTINGS, around_shipped, with_settings
 
     policies = around_shipped(PRIOR)
     try:
         first = with_settings(policies[0], search_texts, "--search")
     except ValueError as err:
         raise PolicySpecError(str(err)) from None
-    changes = {f.name: getattr(first, f.name) for f in dataclasses.fields(first) if f.name not in ("apply", "net_params")}
+    changes = {name: getattr(first, name) for name in SETTINGS}
     return NamedPolicy(SEARCH, [dataclasses.replace(p, **changes) for p in policies], load_shipped(PRIOR).env)
 
 
@@ -94,10 +94,9 @@ def _told_apart(named: list[NamedPolicy], folders: dict) -> list[NamedPolicy]:
     """`named` with every run folder named by as many of its path's last parts as tell it from the
     others (runs/ft40/s0 and runs/sd/s0 become ft40/s0 and sd/s0: the results are keyed by name, and
     one would silently replace the other); a policy listed twice is a PolicySpecError."""
-    paths = {i: folders.get(i, Path(p.name)) for i, p in enumerate(named)}
-    for i, path in paths.items():
-        twice = [j for j in paths if j != i and paths[j] == path]
-        if twice:
+    paths = [folders.get(i, Path(p.name)) for i, p in enumerate(named)]
+    for i, path in enumerate(paths):
+        if paths.index(path) != i:
             raise PolicySpecError(f"--policy names {named[i].name!r} twice")
     parts = dict.fromkeys(folders, 1)
     while True:

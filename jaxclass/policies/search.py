@@ -127,7 +127,8 @@ def around_shipped(name: str = PRIOR, **settings) -> list[Search]:
             for i in range(seeds)]
 
 
-SETTINGS = ("samples", "horizon", "perturb_steps", "noise", "replan", "gamma", "bootstrap")  # the fields a user sets
+SETTINGS = tuple(f.name for f in dataclasses.fields(Search) if f.name not in ("apply", "net_params", "name"))
+"""The fields a user sets (`--search`, `--teacher-setting`): all but the prior network and the name."""
 
 
 def with_settings(search: Search, texts, flag: str) -> Search:

@@ -123,8 +123,6 @@ def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
                 ap.error(f"--config {args.config}: must hold a JSON object of TrainConfig settings")
             config = merge(config, nest(data))
         flags = {name: getattr(args, name) for name, _ in _flag_fields() if getattr(args, name) is not None}
-        if "teacher_setting" in flags:
-            flags["teacher_setting"] = tuple(flags["teacher_setting"])
         config = merge(config, nest(flags))
         env, net = EnvParams.from_dict(config["env"]), settings.from_dict(NetworkSettings, config["network"])
         for text in args.env:
