@@ -1,6 +1,12 @@
 """Fit the CNN's softmax temperature on the calibration split and ship it with the weights.
 
     python scripts/calibrate_digit_cnn.py [--weights jaxclass/perception/cnn_weights.npz] [--crops 20000]
+    python scripts/calibrate_digit_cnn.py --weights ALL.npz --temperature-from SIBLING.npz
+
+Weights trained on every training image (`train_digit_cnn.py --val-per-class 0`) leave no
+calibration split: `--temperature-from` then takes the temperature of a sibling trained by the
+same recipe on the fit split and calibrated here (cross-fitting), and measures the ECE on held-out
+crops as usual.
 
 Crops are rendered as `scripts/train_digit_cnn.py` renders its training crops (random viewpoint,
 distance 1.5-15 m, any orientation, up to three other targets, sensor noise; no jitter) and kept
@@ -74,24 +80,36 @@ def main(argv=None) -> int:
     ap.add_argument("--weights", type=Path, default=WEIGHTS_FILE)
     ap.add_argument("--crops", type=int, default=20000, help="rendered crops per split (before the detector's test)")
     ap.add_argument("--val-per-class", type=int, help="default: the one the weights were trained with")
+    ap.add_argument("--temperature-from", type=Path, metavar="SIBLING.npz",
+                    help="take the temperature of these calibrated weights (same recipe, fit split) instead of fitting one")
     ap.add_argument("--figure", type=Path, default=ROOT / "docs" / "figures" / "cnn_reliability.png")
     args = ap.parse_args(argv)
     params, config = load_cnn(str(args.weights))
     record = training_record(str(args.weights))
     vpc = args.val_per_class or record.get("val_per_class") or 0
-    if not vpc:
+    if not vpc and args.temperature_from is None:
         raise SystemExit(f"{args.weights} was trained on every training image: no calibration split is left "
-                         "(retrain with --val-per-class)")
-    val_x, val_y = (jnp.asarray(a) for a in train_set("val", vpc))
+                         "(retrain with --val-per-class, or give --temperature-from SIBLING.npz)")
     test = test_images()
     test_x, test_y = jnp.asarray(test.reshape(-1, 8, 8)), jnp.repeat(jnp.arange(10), test.shape[1])
     params = jax.tree_util.tree_map(jnp.asarray, params)
-    lv, yv = read_crops(jax.random.PRNGKey(11), val_x, val_y, args.crops, params)
+    sibling = load_cnn(str(args.temperature_from))[1] if args.temperature_from is not None else None
+    if sibling is not None and sibling.temperature == 1.0:
+        raise SystemExit(f"--temperature-from {args.temperature_from}: those weights are not calibrated (T = 1)")
     lt, yt = read_crops(jax.random.PRNGKey(12), test_x, test_y, args.crops, params)
-    t = fit_temperature(lv, yv)
-    result = {"temperature": round(t, 4), "fitted_on": f"{len(yv)} crops of the calibration split ({vpc} images per class)",
-              "nll_val": {"raw": nll(lv, yv, 1.0), "calibrated": nll(lv, yv, t)},
-              "held_out_crops": len(yt), "bins": BINS}
+    if sibling is not None:
+        t = float(sibling.temperature)
+        source = training_record(str(args.temperature_from)).get("calibration", {}).get("fitted_on", "?")
+        result = {"temperature": round(t, 4), "fitted_on": f"transferred from {args.temperature_from.name} (same "
+                  f"recipe on the fit split, calibrated by this script): {source}", "held_out_crops": len(yt),
+                  "bins": BINS}
+    else:
+        val_x, val_y = (jnp.asarray(a) for a in train_set("val", vpc))
+        lv, yv = read_crops(jax.random.PRNGKey(11), val_x, val_y, args.crops, params)
+        t = fit_temperature(lv, yv)
+        result = {"temperature": round(t, 4), "fitted_on": f"{len(yv)} crops of the calibration split ({vpc} images "
+                  "per class)", "nll_val": {"raw": nll(lv, yv, 1.0), "calibrated": nll(lv, yv, t)},
+                  "held_out_crops": len(yt), "bins": BINS}
     fig_data = {}
     for name, temp in (("raw", 1.0), ("calibrated", t)):
         conf, right = reading_confidence(lt, yt, temp)

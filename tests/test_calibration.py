@@ -77,3 +77,32 @@ def test_calibration_split_is_disjoint_from_the_training_images_and_the_targets_
     assert len(val & fit) <= 2 and len(val & carried) <= 2  # (a few duplicate scans exist in the data set)
     with pytest.raises(ValueError, match="split must be"):
         digits.train_set("test")
+
+
+def test_weights_trained_on_every_image_take_a_calibrated_siblings_temperature(tmp_path):
+    """scripts/calibrate_digit_cnn.py: weights with no calibration split left are refused unless
+    --temperature-from names calibrated weights, whose temperature they then carry."""
+    import jax
+
+    from jaxclass.perception.cnn import CNNConfig, init_cnn, load_cnn, save_cnn, training_record
+    from scripts import calibrate_digit_cnn
+
+    tiny = CNNConfig(channels=(2, 2), hidden=4)
+    every, sibling, raw = tmp_path / "every.npz", tmp_path / "sibling.npz", tmp_path / "raw.npz"
+    always_three = init_cnn(jax.random.PRNGKey(0), tiny)
+    always_three["out"]["b"] = always_three["out"]["b"].at[3].set(5.0)  # so that readings are reported
+    save_cnn(every, always_three, tiny, {"val_per_class": 0})
+    save_cnn(sibling, init_cnn(jax.random.PRNGKey(1), tiny), CNNConfig(channels=(2, 2), hidden=4, temperature=1.3),
+             {"val_per_class": 20, "calibration": {"fitted_on": "the calibration split"}})
+    save_cnn(raw, init_cnn(jax.random.PRNGKey(2), tiny), tiny, {"val_per_class": 20})
+    with pytest.raises(SystemExit, match="no calibration split is left.*--temperature-from"):
+        calibrate_digit_cnn.main(["--weights", str(every)])
+    with pytest.raises(SystemExit, match="not calibrated"):
+        calibrate_digit_cnn.main(["--weights", str(every), "--temperature-from", str(raw)])
+    assert calibrate_digit_cnn.main(["--weights", str(every), "--temperature-from", str(sibling), "--crops", "500",
+                                     "--figure", str(tmp_path / "fig.png")]) == 0
+    load_cnn.cache_clear()
+    assert load_cnn(str(every))[1].temperature == pytest.approx(1.3)
+    record = training_record(str(every))["calibration"]
+    assert "transferred from sibling.npz" in record["fitted_on"] and "nll_val" not in record
+    assert 0.0 <= record["ece_calibrated"] <= 1.0 and (tmp_path / "fig.png").exists()
