@@ -15,10 +15,12 @@
 cd /work/main && source /work/venv/bin/activate
 P=attention_cnn,attention,handcrafted
 W=${1:-shipped}   # shipped | all
+CORE=${2:-1}      # the core it runs on
+DYN=${3:-"constant_velocity social_forces"}
 ENV="--env fusion_info_power=6"
 [ $W = all ] && ENV="$ENV --env cnn_weights=/work/runs/cnnall/cnn_all_s0.npz"
-for D in constant_velocity social_forces; do
-  taskset -c 1 python -m jaxclass.evaluate --policy $P $ENV --targets 5,10,20,40 --episodes 120 \
+for D in $DYN; do
+  taskset -c $CORE python -m jaxclass.evaluate --policy $P $ENV --targets 5,10,20,40 --episodes 120 \
     --seed 9981 --dynamics $D --out /work/runs/cnnall/eval-$W-$D > /work/runs/cnnall/eval-$W-$D.log 2>&1 &
   wait
 done
