@@ -17,14 +17,15 @@ FIELDS = ("pct_correct_at_t", "pct_misclassified_at_t", "pct_classified_at_t")
 def pool(method: str, files: list[Path]) -> dict:
     """{dynamics: {targets: {field: {"mean", "stderr", "min", "max"}, "episodes", "sets"}}}."""
     cells: dict = {}
+    seen: set = set()
     for f in files:
         r = json.loads(Path(f).read_text())
         if method not in r["methods"]:
             raise SystemExit(f"{f}: no method {method!r} (has {', '.join(r['methods'])})")
-        seeds = {json.loads(Path(g).read_text())["seed"] for g in files if Path(g) != Path(f)
-                 if json.loads(Path(g).read_text())["dynamics"] == r["dynamics"]}
-        if r["seed"] in seeds:
+        key = (r["seed"], tuple(r["dynamics"]))
+        if key in seen:
             raise SystemExit(f"{f}: seed {r['seed']} appears twice for {r['dynamics']}: the sets must be disjoint")
+        seen.add(key)
         for dyn, by_n in r["methods"][method].items():
             for n, c in by_n.items():
                 cells.setdefault(dyn, {}).setdefault(int(n), []).append((r["episodes"], c))
