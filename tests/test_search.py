@@ -137,3 +137,40 @@ def test_the_search_teachers_settings_reach_it_and_bad_ones_name_the_field():
     config = config_from_args(args, ap)
     assert config.distill.teacher_settings == ("samples=8", "horizon=12")
     assert type(config).from_dict(config.to_dict()) == config  # config.json keeps them
+
+
+def test_the_teacher_prior_follows_the_student_only_for_the_search():
+    """`--teacher-prior student`: the search's prior is the network being distilled; any other teacher, or an
+    unknown value, fails naming the field before anything compiles."""
+    from jaxclass.ppo import DistillConfig
+    from jaxclass.train import config_from_args, make_parser
+
+    ap = make_parser()
+    args = ap.parse_args(["--teacher", "search", "--distill-steps", "4096", "--teacher-prior", "student"])
+    config = config_from_args(args, ap)
+    assert config.distill.teacher_prior == "student"
+    assert type(config).from_dict(config.to_dict()) == config
+    with pytest.raises(ValueError, match="teacher_prior='student' is the 'search' teacher's"):
+        DistillConfig(teacher="handcrafted", steps=10, teacher_prior="student")
+    with pytest.raises(ValueError, match="DistillConfig.teacher_prior must be 'shipped' or 'student'"):
+        DistillConfig(teacher="search", steps=10, teacher_prior="mine")
+
+
+@pytest.mark.slow  # compiles a search inside a distillation stage (about a minute)
+def test_the_search_around_the_student_labels_the_students_own_action():
+    """Through the training stage (`train.build_distill`): a search whose perturbations are zero (noise 0) can only
+    fly its prior, so with `teacher_prior="student"` its labels are the student's own mean action: imitation loss 0
+    before the update's one gradient step (with the shipped attention prior, a fresh DeepSets student is far from its
+    labels; the contrast at the distiller's level: test_distill.py)."""
+    from jaxclass import train
+    from jaxclass.ppo import DistillConfig, Phase
+
+    config = train.TrainConfig().with_flags(phases=(Phase(256, 1, 2),), num_envs=4, rollout_steps=4, minibatch_size=16,
+                                            num_epochs=1, updates_per_chunk=1, network="deepsets")
+    config = config.replace(distill=DistillConfig(
+        teacher="search", steps=64, learning_rate=1e-3, teacher_prior="student",
+        teacher_settings=("samples=2", "replan=1", "perturb_steps=1", "horizon=1", "noise=0")))
+    fresh, chunk = train.build_distill(config)
+    _, metrics = chunk(fresh(train.seed_keys(config, -1)))
+    bc = np.asarray(metrics["bc_loss"])
+    assert np.all(bc < 1e-8), bc

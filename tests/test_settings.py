@@ -94,7 +94,8 @@ def test_train_config_is_one_tree_of_settings_round_trip():
     d = json.loads(json.dumps(config.to_dict()))
     assert list(d) == ["ppo", "env", "network", "distill", "run"]
     assert d["env"]["dynamics"] == "goal_walkers" and d["network"]["config"]["num_heads"] == 2
-    assert d["distill"] == {"teacher": "single_target", "steps": 3_000_000, "learning_rate": 1e-3, "teacher_settings": []}
+    assert d["distill"] == {"teacher": "single_target", "steps": 3_000_000, "learning_rate": 1e-3, "teacher_settings": [],
+                            "teacher_prior": "shipped"}
     assert "network" not in d["ppo"] and "seed" not in d["ppo"] and "teacher" not in d["ppo"]  # the learner only
     back = TrainConfig.from_dict(d)
     assert back == config and hash(back) == hash(config)

@@ -120,9 +120,18 @@ class DistillConfig:
     # FIELD=VALUE settings of the "search" teacher (jaxclass.policies.search.Search, e.g. "samples=8"):
     # a cheaper search labels more steps per second (docs/search.md, "What it costs")
     teacher_settings: tuple = ()
+    # the "search" teacher's prior: "shipped" (the shipped attention policy, fixed) or "student" (the
+    # network being distilled, as it is at each update: expert iteration proper, docs/search.md)
+    teacher_prior: str = "shipped"
 
     def __post_init__(self):
         check_int(self, "steps", 0, 10**13)
+        if self.teacher_prior not in ("shipped", "student"):
+            raise ValueError(f"DistillConfig.teacher_prior must be 'shipped' or 'student' (--teacher-prior), "
+                             f"got {self.teacher_prior!r}")
+        if self.teacher_prior == "student" and self.teacher != "search":
+            raise ValueError(f"DistillConfig.teacher_prior='student' is the 'search' teacher's (a search around the "
+                             f"student); the teacher is {self.teacher!r}")
         if not isinstance(self.teacher, str):
             raise ValueError(f"DistillConfig.teacher must be a string, got {self.teacher!r}")
         if not isinstance(self.teacher_settings, tuple) or not all(isinstance(t, str) for t in self.teacher_settings):

@@ -69,17 +69,21 @@ def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
 
 def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset: Callable, step_batch: Callable, apply: Callable,
                    net_init: Callable, obs_dim: int, teacher_init: Callable, teacher_act: Callable,
-                   axis_name: str | None = None, num_shards: int = 1) -> Distiller:
+                   axis_name: str | None = None, num_shards: int = 1,
+                   teacher_for: Callable | None = None) -> Distiller:
     """`config`: the learner's batch shape, value loss and gradient clip; `distill`: the stage's
-    length and learning rate. `axis_name`, `num_shards`: data parallel, as in `make_trainer`."""
+    length and learning rate. `axis_name`, `num_shards`: data parallel, as in `make_trainer`.
+    `teacher_for(student_params) -> (teacher_init, teacher_act)`: a teacher built around the student
+    as it is at each update (a search with the student as its prior: expert iteration); when given,
+    it replaces `teacher_init` / `teacher_act` (still used for the first episode's carry)."""
     if distill.steps <= 0:
         raise ValueError("make_distiller needs DistillConfig.steps > 0")
     check_shards(config, num_shards)
     n, t_len = config.num_envs // num_shards, config.rollout_steps
     optimizer = make_distill_optimizer(config, distill)
     v_apply = batch_apply(apply)
-    v_teacher_init = jax.vmap(teacher_init, in_axes=(0, 0, None))
-    v_teacher_act = jax.vmap(teacher_act, in_axes=(0, 0, 0, None, 0))
+    v_teacher_init0 = jax.vmap(teacher_init, in_axes=(0, 0, None))
+    v_teacher_act0 = jax.vmap(teacher_act, in_axes=(0, 0, 0, None, 0))
     beta_steps = 0.5 * distill.steps  # teacher share 1 -> 0 over the first half
 
     def init(key, params=None) -> DistillState:
@@ -89,11 +93,15 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
         obs, env_state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(local_key(k_env, axis_name), n),
                                                             env_params)
         return DistillState(params=params, opt_state=optimizer.init(params), env_state=env_state, obs=obs,
-                            teacher_carry=v_teacher_init(obs, env_state, env_params), key=k_run,
+                            teacher_carry=v_teacher_init0(obs, env_state, env_params), key=k_run,
                             update=jnp.int32(0), env_steps=jnp.int32(0))
 
     def update(ds: DistillState):
         beta = jnp.clip(1.0 - ds.env_steps.astype(jnp.float32) / beta_steps, 0.0, 1.0)
+        v_teacher_init, v_teacher_act = v_teacher_init0, v_teacher_act0
+        if teacher_for is not None:  # the teacher around the parameters that fly this update's rollout
+            t_init, t_act = teacher_for(ds.params)
+            v_teacher_init, v_teacher_act = jax.vmap(t_init, in_axes=(0, 0, None)), jax.vmap(t_act, in_axes=(0, 0, 0, None, 0))
 
         def act(k_act, obs, env_state, mean, log_std, t_carry):  # DAgger: the teacher's label, mixed in
             k_s, k_t, k_mix = k_act

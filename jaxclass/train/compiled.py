@@ -10,6 +10,7 @@ Distillation compiles to `(fresh, chunk)`.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 
 import jax
@@ -70,9 +71,14 @@ def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
     net = nets.make(config.network.name, config.network.config)  # the Network: the learner uses its batched form
     net_init = warm_started(net.init, config.network.config)  # expert iteration: DAgger from a shipped policy
     env_params = env_params_for(config, distill_phase(config))
-    teacher_init, teacher_act = as_stateful(teacher_policy(config.distill.teacher, config.distill.teacher_settings))
+    teacher = teacher_policy(config.distill.teacher, config.distill.teacher_settings)
+    teacher_init, teacher_act = as_stateful(teacher)
+    teacher_for = None
+    if config.distill.teacher_prior == "student":  # the search around the student as it is at each update
+        teacher_for = lambda student: as_stateful(dataclasses.replace(teacher, apply=net.apply, net_params=student))
     d = make_distiller(config.ppo, config.distill, env_params, reset, env_step_batch, net, net_init, env_params.obs_dim,
-                       teacher_init, teacher_act, axis_name=DATA if num_devices > 1 else None, num_shards=num_devices)
+                       teacher_init, teacher_act, axis_name=DATA if num_devices > 1 else None, num_shards=num_devices,
+                       teacher_for=teacher_for)
     f = _over_devices(num_devices, DistillState, {
         "fresh": (over_seeds(lambda k: d.init(k), config.run.num_seeds), (P(),), "state"),
         "chunk": (over_seeds(d.update_chunk, config.run.num_seeds), ("state",), ("state", P()))})
