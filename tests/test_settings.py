@@ -197,7 +197,8 @@ def test_files_of_todays_format_still_load():
     # every flat field found its branch: flattened back by FLAT_NAMES, the tree gives the file again
     tree = json.loads(json.dumps(config.to_dict()))
     flat = {name: tree[branch][field] for name, (branch, field) in FLAT_NAMES.items()}
-    assert dict(flat, env=tree["env"]) == dict(raw, teacher_setting=[])  # a field added since keeps its default
+    # fields added since keep their defaults
+    assert dict(flat, env=tree["env"]) == dict(raw, teacher_setting=[], teacher_prior="shipped")
     assert TrainConfig.from_dict(tree) == config
     trained = load_policy(data / "policy_2026-12-17.npz")
     assert trained.network == "deepsets" and trained.env.fusion_info_power == 4.0
