@@ -32,6 +32,7 @@ def test_equals_vmap_step(batch, n_ending, capacity):
     chex.assert_trees_all_close(got, want, rtol=0, atol=0)
 
 
+@pytest.mark.slow  # a long scan compiled twice (about 25 s on a slow CPU); the short ones stay in the default run
 def test_long_rollout_equals_vmap_step(batch):
     def roll(f):
         def body(s, k):

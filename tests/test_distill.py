@@ -79,27 +79,28 @@ def _self_teacher(apply, params):
 def test_a_teacher_around_the_student_follows_its_updates():
     """`teacher_for`: the teacher is rebuilt around the student's parameters of each update (expert iteration: the
     search around the student). One gradient step per update, so each update's imitation loss is measured with the
-    parameters its labels came from: zero for a self-teacher that follows the student, growing for the same
-    teacher frozen at the student's first parameters while the value loss moves the shared layers."""
+    parameters its labels came from: zero for a self-teacher that follows the student, although the value loss moves
+    the shared layers, and so the actions, away from where they started (a teacher frozen at the first parameters
+    would be that far from the student)."""
     config = PPOConfig(phases=(Phase(10**5, 1, 3),), num_envs=8, rollout_steps=8, minibatch_size=64, num_epochs=1,
                        updates_per_chunk=6, vf_coef=1.0)
     distill = DistillConfig(teacher="handcrafted", steps=6 * 64, learning_rate=3e-2)
     env = EnvParams(min_targets=1, max_targets=3, max_steps=50, min_area_px=1e12)
     net_init, apply = nets.make("deepsets")
     params0 = net_init(jax.random.PRNGKey(0), env.obs_dim)
-    bc = {}
-    for name, teacher_for in (("follows", lambda p: _self_teacher(apply, p)),
-                              ("frozen", lambda p: _self_teacher(apply, params0))):
-        t_init, t_act = _self_teacher(apply, params0)
-        d = make_distiller(config, distill, env, reset, step_batch, apply, net_init, env.obs_dim, t_init, t_act,
-                           teacher_for=teacher_for)
-        ds = jax.jit(d.init)(jax.random.PRNGKey(1), params0)
-        _, metrics = jax.jit(d.update_chunk)(ds)
-        bc[name] = np.asarray(metrics["bc_loss"])
-    assert np.all(bc["follows"] < 1e-8), bc["follows"]
-    assert bc["frozen"][0] < 1e-8 and bc["frozen"][-1] > 1e-5, bc["frozen"]
+    d = make_distiller(config, distill, env, reset, step_batch, apply, net_init, env.obs_dim,
+                       *_self_teacher(apply, params0), teacher_for=lambda p: _self_teacher(apply, p))
+    ds, metrics = jax.jit(d.update_chunk)(jax.jit(d.init)(jax.random.PRNGKey(1), params0))
+    bc = np.asarray(metrics["bc_loss"])
+    assert np.all(bc < 1e-8), bc
+    # on the states the rollout reached, the actions moved by 2e-4 to 8e-4 (squared, 4 initial seeds): a label of
+    # the first parameters would cost that much, over 10^4 times the imitation loss measured
+    act = lambda p: jnp.clip(jax.vmap(apply, in_axes=(None, 0, 0))(p, ds.obs.features, ds.obs.mask)[0], -1.0, 1.0)
+    moved = float(jnp.mean(jnp.sum(jnp.square(act(ds.params) - act(params0)), axis=-1)))
+    assert moved > 1e-5, moved
 
 
+@pytest.mark.slow  # two whole-episode rollouts compiled (about 27 s on a slow CPU)
 def test_network_episodes_match_run_episodes():
     env = EnvParams(min_targets=3, max_targets=3)
     init, _ = nets.make("deepsets")

@@ -152,6 +152,7 @@ def test_merge_joins_methods_of_the_same_grid_and_refuses_others(tmp_path, capsy
     assert e.value.code == 2 and "differ in cell_keys" in capsys.readouterr().err
 
 
+@pytest.mark.slow  # three grids of evaluations (about 50 s on a slow CPU)
 def test_cells_are_keyed_by_content_not_by_their_place_in_the_grid():
     env = EnvParams(max_steps=24)
     run = lambda targets, dynamics: evaluate.evaluate({"handcrafted": [handcrafted]}, targets, dynamics, "first_order",

@@ -29,7 +29,8 @@ def _mid_episode_states(params, n, steps, seed):
 
 @pytest.mark.parametrize(
     "params",
-    [EnvParams(), EnvParams(max_targets=40, min_targets=30), EnvParams(num_classes=3, error_rate=0.3)],
+    [EnvParams(), pytest.param(EnvParams(max_targets=40, min_targets=30), marks=pytest.mark.slow),  # 25 s to compile
+     EnvParams(num_classes=3, error_rate=0.3)],
     ids=["default", "crowded", "3-class"],
 )
 def test_transition_matches_jax(params):

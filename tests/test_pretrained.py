@@ -84,7 +84,13 @@ def test_every_shipped_policy_has_a_threshold():
     assert set(pretrained.available()) <= {k for k, v in THRESHOLDS.items() if v is not None}
 
 
-@pytest.mark.parametrize("name", pretrained.available())
+# the default run checks one policy per observation model; every other shipped policy is checked in the slow run
+# (CI runs both): each check compiles its own rollout, 12-30 s on a slow CPU
+DEFAULT_RUN = {"attention", "attention_cnn"}
+
+
+@pytest.mark.parametrize("name", [n if n in DEFAULT_RUN else pytest.param(n, marks=pytest.mark.slow)
+                                  for n in pretrained.available()])
 def test_shipped_policy_still_classifies(name):
     """On the fixed episodes of the environment it records (its pose library, class count, ...),
     the defaults where it records none."""

@@ -56,6 +56,7 @@ def test_score_equals_a_step_by_step_reference():
     assert abs(got[0] - got[1]) > 1e-3  # the perturbation changed the score: the check means something
 
 
+@pytest.mark.slow  # whole episodes of the search beside the prior (about 35 s on a slow CPU)
 def test_without_noise_it_flies_the_prior():
     key, params = jax.random.PRNGKey(5), PARAMS.replace(max_steps=12)
     prior = lambda k, obs, s, p: jnp.clip(APPLY(NET_PARAMS, obs.features, obs.mask)[0], -1.0, 1.0)

@@ -30,7 +30,8 @@ def _assert_same(single, team_state, k=0):
 
 @pytest.mark.parametrize("params", [
     EnvParams(min_targets=3, max_targets=6),
-    EnvParams(min_targets=4, max_targets=4, dynamics="social_forces", fusion="novel_view"),
+    pytest.param(EnvParams(min_targets=4, max_targets=4, dynamics="social_forces", fusion="novel_view"),
+                 marks=pytest.mark.slow),  # the second case in the slow run (about 18 s on a slow CPU)
 ], ids=["constant_velocity", "social_forces"])
 def test_one_drone_is_todays_environment_bit_for_bit(params):
     """Same keys, same actions: reset, every step's state, reward, flags and observation equal."""
