@@ -19,6 +19,11 @@ if [ "$MODE" = train ]; then
   exit
 fi
 P=attention,lstm_distill,deepsets_recipe,deepsets_distill,handcrafted
+# Added 04:50, before any result: on this session's Xeon the recipe ran at 1,300-1,800 env steps/s per core (about
+# 100 min per seed, two side by side), so seed 1 was stopped at 2.7M steps (its checkpoint kept for --resume) and
+# seed 0 finished alone. `eval1` evaluates seed 0's run folder on the same set, as a measurement; shipping waits
+# for seed 1 (`python -m jaxclass.train --resume /work/runs/ds/s1`, or `train 1` afresh).
+[ "$MODE" = eval1 ] && P=attention,lstm_distill,/work/runs/ds/s0,deepsets_distill,handcrafted
 for D in constant_velocity social_forces; do
   C=$([ $D = constant_velocity ] && echo 0 || echo 1)
   taskset -c $C python -m jaxclass.evaluate --policy $P --targets 5,10,20,40 --episodes 40 --seed 5303 \
