@@ -42,6 +42,9 @@ def long_rollout():
     return rollout(jax.random.PRNGKey(0), P, 1024, 450)
 
 
+# the 1024 x 450-step rollout is runtime-bound (about 45 s on a slow CPU): its two checks run in the slow run (CI
+# runs it); non-finite actions at small shapes stay in the default run (test_quadrotor_env, test_team)
+@pytest.mark.slow
 def test_jit_vmap_1024_episodes_no_nan(long_rollout):
     state, (finite, r, term, trunc, info) = long_rollout
     assert bool(jnp.all(finite))
@@ -54,6 +57,7 @@ def test_jit_vmap_1024_episodes_no_nan(long_rollout):
     assert int(np.asarray(info["num_classified"]).max()) > 0
 
 
+@pytest.mark.slow
 def test_info_statistics_are_consistent(long_rollout):
     _, (_, r, term, trunc, info) = long_rollout
     info = jax.tree_util.tree_map(np.asarray, info)

@@ -31,7 +31,7 @@ def test_cell_metrics_by_hand():
     assert m["observed_over_time"] == [0.5, 1.5, 0.5, 1.0]
 
 
-@pytest.mark.parametrize("error_rate", [0.0, 1.0])
+@pytest.mark.parametrize("error_rate", [pytest.param(0.0, marks=pytest.mark.slow), 1.0])  # 10 s each to compile
 def test_right_labels_on_episodes_whose_readings_are_all_right_or_all_wrong(error_rate):
     """Two classes: with error_rate 1 every reading points to the other class, so every target
     classified is classified wrong (0% right); with 0 none is."""

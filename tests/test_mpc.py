@@ -14,6 +14,9 @@ from conftest import OPTIMISED
 
 Q, M = QuadrotorParams(), MPCParams()  # the default prediction model: midpoint
 RK4, MIDPOINT = M.replace(integrator="rk4"), M.replace(integrator="midpoint")  # the closed-loop bars hold for both
+# the closed-loop checks: the default prediction model (midpoint) in the default run, RK4 in the slow run (CI runs both;
+# RK4's programs take 7-17 s each to compile on a slow CPU)
+RK4_SLOW_MIDPOINT = [pytest.param(RK4, marks=pytest.mark.slow), MIDPOINT]
 U_MAX = np.asarray(Q.u_max, np.float32)
 fly = jax.jit(closed_loop, static_argnums=(2, 3, 4))
 fly_many = jax.jit(jax.vmap(closed_loop, in_axes=(0, 0, None, None, None)), static_argnums=(2, 3, 4))
@@ -88,7 +91,7 @@ def test_midpoint_and_rk4_have_their_orders():
     assert 16.0 < ratio_rk4 < 48.0, ratio_rk4
 
 
-@pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
+@pytest.mark.parametrize("mpc", RK4_SLOW_MIDPOINT, ids=["rk4", "midpoint"])
 def test_inputs_never_leave_the_box(mpc):
     x0 = _starts(16, 0, radius=20.0)  # far goals: saturating inputs
     goals = jnp.asarray(np.random.default_rng(1).uniform(-20, 20, (16, 4)) * [1, 1, 0.1, 0.2] + [0, 0, 4, 0],
@@ -98,7 +101,7 @@ def test_inputs_never_leave_the_box(mpc):
     assert np.max(np.abs(np.asarray(us)) / U_MAX) > 0.95  # the box was reached: the check means something
 
 
-@pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
+@pytest.mark.parametrize("mpc", RK4_SLOW_MIDPOINT, ids=["rk4", "midpoint"])
 def test_reaches_static_goals_from_random_starts_and_holds_them(mpc):
     """48 starts (8 seeds x 6), 10 s: once 5 s have passed the drone holds its goal within 5 cm and
     2 deg of yaw for the next 5 s (issue 26's bar). With the terminal term's floor at 0.01 the yaw
@@ -143,7 +146,7 @@ def converged():
     return x0, goals, fly_many(x0, goals, 80, Q, RK4.replace(iterations=200))[:2]
 
 
-@pytest.mark.parametrize("mpc", [RK4, MIDPOINT], ids=["rk4", "midpoint"])
+@pytest.mark.parametrize("mpc", RK4_SLOW_MIDPOINT, ids=["rk4", "midpoint"])
 def test_fixed_budget_close_to_converged_reference(mpc, converged):
     """Realised cost within 10% of the RK4 MPC run to convergence (200 iterations)."""
     x0, goals, (xr, ur) = converged
