@@ -82,8 +82,8 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
     n, t_len = config.num_envs // num_shards, config.rollout_steps
     optimizer = make_distill_optimizer(config, distill)
     v_apply = batch_apply(apply)
-    v_teacher_init0 = jax.vmap(teacher_init, in_axes=(0, 0, None))
-    v_teacher_act0 = jax.vmap(teacher_act, in_axes=(0, 0, 0, None, 0))
+    vmapped = lambda init, act: (jax.vmap(init, in_axes=(0, 0, None)), jax.vmap(act, in_axes=(0, 0, 0, None, 0)))
+    v_teacher_init0, v_teacher_act0 = vmapped(teacher_init, teacher_act)
     beta_steps = 0.5 * distill.steps  # teacher share 1 -> 0 over the first half
 
     def init(key, params=None) -> DistillState:
@@ -98,10 +98,9 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
 
     def update(ds: DistillState):
         beta = jnp.clip(1.0 - ds.env_steps.astype(jnp.float32) / beta_steps, 0.0, 1.0)
-        v_teacher_init, v_teacher_act = v_teacher_init0, v_teacher_act0
-        if teacher_for is not None:  # the teacher around the parameters that fly this update's rollout
-            t_init, t_act = teacher_for(ds.params)
-            v_teacher_init, v_teacher_act = jax.vmap(t_init, in_axes=(0, 0, None)), jax.vmap(t_act, in_axes=(0, 0, 0, None, 0))
+        # the teacher around the parameters that fly this update's rollout, or the fixed one
+        v_teacher_init, v_teacher_act = ((v_teacher_init0, v_teacher_act0) if teacher_for is None
+                                         else vmapped(*teacher_for(ds.params)))
 
         def act(k_act, obs, env_state, mean, log_std, t_carry):  # DAgger: the teacher's label, mixed in
             k_s, k_t, k_mix = k_act
