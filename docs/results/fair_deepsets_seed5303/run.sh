@@ -23,8 +23,8 @@ P=attention,lstm_distill,deepsets_recipe,deepsets_distill,handcrafted
 # 100 min per seed, two side by side), so seed 1 was stopped at 2.7M steps (its checkpoint kept for --resume) and
 # seed 0 finished alone. `eval1` evaluates seed 0's run folder on the same set, as a measurement; shipping waits
 # for seed 1 (`python -m jaxclass.train --resume /work/runs/ds/s1`, or `train 1` afresh).
-# Added 2026-12-18 08:41, after seed 1 finished and before its figures were seen: `evalr` runs the shipped two-seed
-# deepsets_recipe alone on the same content-keyed episodes (the other methods' figures are eval1's, unchanged; its seed 0
+# Added 2026-12-18 09:57, after the fact: at 08:41, when seed 1 had finished and before any of its figures were seen,
+# the shipped two-seed deepsets_recipe was run alone on the same content-keyed episodes (`evalr` below) (the other methods' figures are eval1's, unchanged; its seed 0
 # must reproduce eval1's /work/runs/ds/s0 column), to spare the cores the four methods already measured.
 [ "$MODE" = evalr ] && P=deepsets_recipe
 [ "$MODE" = eval1 ] && P=attention,lstm_distill,/work/runs/ds/s0,deepsets_distill,handcrafted
