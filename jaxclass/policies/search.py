@@ -13,6 +13,14 @@ after the horizon. The search then flies the best sequence's perturbations on to
 next plan. Sequence 0 is the prior itself and sequence 1 the previous plan's best, shifted by the
 steps flown, so the chosen plan never scores below the prior's on the simulated draws.
 
+Where the perturbation is added (`perturb_space`, a choice the paper does not make; docs/search.md):
+"box" flies clip(clip(mean) + delta): at a bound of the box every perturbation that changes the
+action moves it inward, so as DAgger labels (issue 28) they are one-sided there and pull a student
+off the bound. "raw" adds delta to the network's own mean and returns mean + delta unclipped (the
+simulator clips what it flies, `sanitize_action`, so it flies clip(mean + delta)): where the mean is
+inside the box both fly the same, and where it is past a bound the label's offset from the mean is
+the chosen perturbation itself, as likely outward as inward unless the score prefers one.
+
 Cost per plan: samples x horizon simulated steps and prior evaluations (batched over samples);
 per step of the episode, that over `replan`. A reference, not a deployable policy: it reads the
 true state and simulates the future (as `jaxclass.policies.planner` does).
@@ -47,6 +55,7 @@ class Search:
     replan: int = 2  # steps between plans (0.5 s)
     gamma: float = 0.99  # discount of the score (the prior's training discount)
     bootstrap: bool = True  # add the prior's value of the last simulated state
+    perturb_space: str = "box"  # "box": clip(clip(mean) + delta); "raw": mean + delta (module docstring)
     name: str = "search"
     stateful = True
 
@@ -57,6 +66,8 @@ class Search:
         check_int(self, "replan", 1, 10**4)
         check_float(self, "noise", 0.0, 2.0)
         check_float(self, "gamma", 0.0, 1.0)
+        if self.perturb_space not in ("box", "raw"):
+            raise ValueError(f"Search.perturb_space must be 'box' or 'raw', got {self.perturb_space!r}")
         if self.replan > self.perturb_steps:
             raise ValueError(f"Search.replan must be in [1, perturb_steps = {self.perturb_steps}] (the plan's "
                              f"perturbations must last until the next plan), got {self.replan}")
@@ -71,6 +82,8 @@ class Search:
         return jnp.clip(mean, -1.0, 1.0), value
 
     def _act(self, obs, delta):
+        if self.perturb_space == "raw":  # unclipped: the simulator clips what it flies
+            return self.apply(self.net_params, obs.features, obs.mask)[0] + delta
         return jnp.clip(self._net(obs)[0] + delta, -1.0, 1.0)
 
     def scores(self, key, state, params, perturbations):

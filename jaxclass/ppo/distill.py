@@ -104,8 +104,9 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
 
         def act(k_act, obs, env_state, mean, log_std, t_carry):  # DAgger: the teacher's label, mixed in
             k_s, k_t, k_mix = k_act
+            # the label as the teacher gives it (a search in "raw" space may give one past the box, unbiased
+            # there: jaxclass/policies/search.py); `collect` clips the action that flies
             label, t_carry = v_teacher_act(jax.random.split(k_t, n), obs, env_state, env_params, t_carry)
-            label = jnp.clip(label, -1.0, 1.0)
             use_teacher = jax.random.uniform(k_mix, (n,)) < beta
             action = jnp.where(use_teacher[:, None], label, dist.sample(k_s, mean, log_std))
             return action, dict(label=label, teacher=use_teacher.astype(jnp.float32)), t_carry
