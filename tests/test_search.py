@@ -3,6 +3,8 @@ reference, the prior recovered without perturbations, the plan never worse than 
 simulated draws, settings checks and `evaluate --policy search`. (Whether it beats the policy is
 an experiment: docs/search.md.)"""
 
+import functools
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -75,25 +77,34 @@ def test_the_plan_scores_at_least_the_prior():
     assert float(jnp.max(jnp.abs(best))) > 0.0  # from a fresh start some perturbation beat the prior here
 
 
-# a prior past the box's bound on its first action component (5: ten noise stds past 1) and at 0 on the others,
-# which the perturbations move; its critic is a smooth function of the observation (where the targets are seen),
-# so the bootstrapped scores differ with where the drone ends: plans are chosen by components 1-2, whatever they
-# draw on component 0
+# a prior at `p` on its first action component and at 0 on the others, which the perturbations move; its critic is
+# a smooth function of the observation (where the targets are seen), so the bootstrapped scores differ with where
+# the drone ends. Past the bound (p = 5: ten noise stds past 1) plans are chosen by components 1-2, whatever they
+# draw on component 0.
 _PAST = 5.0
-_past_bound = lambda p, features, mask: (jnp.array([p, 0.0, 0.0]), jnp.zeros(3),
-                                         jnp.sum(jnp.where(mask[:, None], features, 0.0)))
+_toy_prior = lambda p, features, mask: (jnp.array([p, 0.0, 0.0]), jnp.zeros(3),
+                                        jnp.sum(jnp.where(mask[:, None], features, 0.0)))
 
 
-def _first_actions(space, apply, net_params, states=96):
-    """The search's first action from `states` reset states of 4 targets (one plan each): (states, 3)."""
-    search = Search(apply, net_params, **dict(SMALL, perturb_space=space))
+@functools.lru_cache(maxsize=None)
+def _first_actions_fn(space):
+    """jit of: the search's first action from `states` reset states of 4 targets (one plan each), for the toy
+    prior at `p` (traced: one compile per space for the module)."""
+    def run(p, keys):
+        search = Search(_toy_prior, p, **dict(SMALL, perturb_space=space))
 
-    def one(key):
-        k_reset, k_act = jax.random.split(key)
-        obs, state = reset(k_reset, PARAMS)
-        return search(k_act, obs, state, PARAMS, search.init(obs, state, PARAMS))[0]
+        def one(key):
+            k_reset, k_act = jax.random.split(key)
+            obs, state = reset(k_reset, PARAMS)
+            return search(k_act, obs, state, PARAMS, search.init(obs, state, PARAMS))[0]
 
-    return np.asarray(jax.jit(jax.vmap(one))(jax.random.split(jax.random.PRNGKey(11), states)))
+        return jax.vmap(one)(keys)
+
+    return jax.jit(run)
+
+
+def _first_actions(space, p, states=96):
+    return np.asarray(_first_actions_fn(space)(jnp.float32(p), jax.random.split(jax.random.PRNGKey(11), states)))
 
 
 def test_raw_space_labels_are_unbiased_past_the_bound_and_box_labels_are_not():
@@ -101,8 +112,7 @@ def test_raw_space_labels_are_unbiased_past_the_bound_and_box_labels_are_not():
     search's actions (its DAgger labels) are never above the bound and below it whenever a perturbation was chosen:
     one-sided. The "raw" search's actions are the prior's mean plus the chosen perturbation, whose mean is 0 here
     (the score cannot see component 0 past the bound): within 4 standard errors of the perturbations' spread."""
-    box = _first_actions("box", _past_bound, jnp.float32(_PAST))
-    raw = _first_actions("raw", _past_bound, jnp.float32(_PAST))
+    box, raw = _first_actions("box", _PAST), _first_actions("raw", _PAST)
     assert np.all(box[:, 0] <= 1.0) and np.mean(box[:, 0]) < 0.97
     offset = raw[:, 0] - _PAST
     chosen = np.abs(offset) > 0  # plans that chose a random perturbation (the rest fly the prior: offset 0)
@@ -112,18 +122,12 @@ def test_raw_space_labels_are_unbiased_past_the_bound_and_box_labels_are_not():
 
 
 def test_raw_and_box_fly_the_same_where_the_prior_is_inside_the_box():
-    """clip(clip(m) + d) = clip(m + d) for |m| <= 1: with the (fresh) attention prior inside the box, the two spaces
+    """clip(clip(m) + d) = clip(m + d) for |m| <= 1: with the prior inside the box (0.5, 0, 0), the two spaces
     choose the same plans and the simulator flies the same actions."""
-    states = 32
-    raw = _first_actions("raw", APPLY, NET_PARAMS, states)
-    box = _first_actions("box", APPLY, NET_PARAMS, states)
-    keys = jax.random.split(jax.random.PRNGKey(11), states)
-    means = np.stack([np.asarray(_prior_action(reset(jax.random.split(k)[0], PARAMS)[1])[0]) for k in keys])
-    raw_means = np.stack([np.asarray(APPLY(NET_PARAMS, *(lambda o: (o.features, o.mask))(
-        observe(reset(jax.random.split(k)[0], PARAMS)[1], PARAMS)))[0]) for k in keys])
-    assert np.all(np.abs(raw_means) < 1.0)  # the premise: the prior is inside the box on these states
-    np.testing.assert_allclose(np.clip(raw, -1, 1), box, atol=1e-5)
-    assert np.any(np.abs(raw - means) > 1e-3)  # some plans perturbed the prior: the comparison means something
+    box, raw = _first_actions("box", 0.5), _first_actions("raw", 0.5)
+    np.testing.assert_allclose(np.clip(raw, -1, 1), box, atol=1e-6)
+    assert np.any(raw > 1.0) or np.any(raw < -1.0)  # some raw labels left the box: clipping was needed to match
+    assert np.any(np.abs(raw - np.array([0.5, 0.0, 0.0])) > 1e-3)  # plans perturbed the prior: it means something
 
 
 @pytest.mark.parametrize("field,value", [("samples", 1), ("horizon", 0), ("noise", -0.1), ("gamma", 1.5),
