@@ -76,6 +76,7 @@ def _self_teacher(apply, params):
     return init, act
 
 
+@pytest.mark.slow  # its own distiller compiled (about 30 s); the train-level test_search one runs beside it in CI
 def test_a_teacher_around_the_student_follows_its_updates():
     """`teacher_for`: the teacher is rebuilt around the student's parameters of each update (expert iteration: the
     search around the student). One gradient step per update, so each update's imitation loss is measured with the

@@ -2,6 +2,7 @@
 
 import jax
 import numpy as np
+import pytest
 
 from conftest import make_state
 from jaxclass.demo import main as demo_main
@@ -49,7 +50,6 @@ def test_demo_runs(capsys):
 
 
 def test_demo_rejects_bad_targets(capsys):
-    import pytest
     with pytest.raises(SystemExit) as e:
         demo_main(["--targets", "0"])
     assert e.value.code == 2
@@ -76,6 +76,7 @@ def test_sequential_keeps_its_target_until_classified():
     assert int(j) == -1 and np.all(np.asarray(a) == 0.0)
 
 
+@pytest.mark.slow  # two 8-target episode rollouts compiled (about 25 s); the commitment itself is checked by hand above
 def test_sequential_differs_from_greedy_in_episodes():
     """Commitment is real: against a memoryless nearest-target rule the episodes differ."""
     greedy = lambda k, o, s, p: fly_to_viewpoint(s, p, jax.numpy.argmin(jax.numpy.where(
@@ -87,6 +88,5 @@ def test_sequential_differs_from_greedy_in_episodes():
 
 
 def test_make_handcrafted_rejects_bad_distance():
-    import pytest
     with pytest.raises(ValueError, match="distance must be in"):
         make_handcrafted(-1.0)

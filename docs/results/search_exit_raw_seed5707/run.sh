@@ -28,6 +28,16 @@ if [ "$MODE" = train ]; then
     --out /work/runs/sr/s0 > /work/runs/sr/train-s0.log 2>&1
   exit
 fi
+# Seed 0 met the rule (cv 20 / 40: +2.0 / +2.8 against ft40's mean), so the second seed, from ft40's seed 1
+# (written 2026-12-18 12:45, started then; resumed from its committed checkpoint where a session ends first):
+if [ "$MODE" = train1 ]; then
+  taskset -c 1 python -m jaxclass.train --preset distill --network attention --net init_from=attention_ft40 \
+    --net init_seed=1 --teacher search --teacher-prior student --teacher-setting samples=8 \
+    --teacher-setting horizon=12 --teacher-setting perturb_space=raw --distill-steps 131072 \
+    --distill-learning-rate 1e-4 --phases 4096:20:40 --learning-rate 1e-5 --seed 911 --closing-episodes 0 \
+    --out /work/runs/sr/s1 > /work/runs/sr/train-s1.log 2>&1
+  exit
+fi
 OUT=/work/runs/sr/eval
 P=attention,attention_ft40,docs/results/search_exit_student_seed5505/trained,/work/runs/sr/s0
 D=${2:-constant_velocity}
