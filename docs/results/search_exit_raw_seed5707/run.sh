@@ -38,6 +38,9 @@ if [ "$MODE" = train1 ]; then
     --out /work/runs/sr/s1 > /work/runs/sr/train-s1.log 2>&1
   exit
 fi
+# How it was run (12:20-12:45): the three policies already trained (this P without the last) on core 1 while seed 0
+# finished, then seed 0 alone on the same content-keyed episodes, merged per dynamics (`evaluate --merge`); in the
+# results, "trained" is the box student and "s0" the raw student.
 OUT=/work/runs/sr/eval
 P=attention,attention_ft40,docs/results/search_exit_student_seed5505/trained,/work/runs/sr/s0
 D=${2:-constant_velocity}
