@@ -44,7 +44,8 @@ PRIOR = "attention"  # the shipped policy the search samples around by default
 class Search:
     """Policy with memory: carry = (perturbations of the current plan (perturb_steps, 3), steps
     flown since it was made). The prior is a network: `apply(net_params, features, mask) ->
-    (mean, log_std, value)` (`jaxclass.nets.make`); it acts with its mean, clipped to the box."""
+    (mean, log_std, value)` (`jaxclass.nets.make`); it acts with its mean plus the plan's perturbation
+    (`perturb_space`: clipped to the box, or raw for the simulator to clip)."""
 
     apply: object
     net_params: dict
@@ -78,13 +79,15 @@ class Search:
         return jnp.zeros((self.perturb_steps, 3), jnp.float32), jnp.int32(self.replan)
 
     def _net(self, obs):
+        """The prior's raw mean action and its value."""
         mean, _, value = self.apply(self.net_params, obs.features, obs.mask)
-        return jnp.clip(mean, -1.0, 1.0), value
+        return mean, value
 
     def _act(self, obs, delta):
+        mean = self._net(obs)[0]
         if self.perturb_space == "raw":  # unclipped: the simulator clips what it flies
-            return self.apply(self.net_params, obs.features, obs.mask)[0] + delta
-        return jnp.clip(self._net(obs)[0] + delta, -1.0, 1.0)
+            return mean + delta
+        return jnp.clip(jnp.clip(mean, -1.0, 1.0) + delta, -1.0, 1.0)
 
     def scores(self, key, state, params, perturbations):
         """Score (module docstring) of each of the (S, perturb_steps, 3) perturbation sequences,
