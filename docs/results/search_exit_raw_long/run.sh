@@ -1,0 +1,36 @@
+#!/bin/bash
+# Issue 28 item 2, a longer budget for the raw-label expert iteration (docs/search.md, "Expert iteration with unbiased
+# labels"; its seed 0 is /work/runs/sr/s0 = docs/results/search_exit_raw_seed5707/trained). Does more of the same
+# buy more? From that student's own parameters, 98,304 more DAgger steps (24 updates of 4,096) with the search rebuilt
+# around the student (same settings, perturb_space=raw), --seed 912, one seed on core 0 while seed 1 of the first run
+# finishes on core 1:
+#   python -m jaxclass.train --preset distill --network attention --net init_from=/work/runs/sr/s0 --net init_seed=0 \
+#     --teacher search --teacher-prior student --teacher-setting samples=8 --teacher-setting horizon=12 \
+#     --teacher-setting perturb_space=raw --distill-steps 98304 --distill-learning-rate 1e-4 --phases 4096:20:40 \
+#     --learning-rate 1e-5 --seed 912 --closing-episodes 0 --out /work/runs/sl/s0
+# Written 2026-12-18 14:30, before the run.
+# Held-out set nobody has looked at: seed 5909, 40 episodes per cell, 5/10/20/40 targets, both dynamics,
+# content-keyed, first-order drone, synthetic model, % classified at 75 s; one target: seed 5910, 400 episodes.
+# Beside it on the same episodes: attention, attention_ft40, the raw student it starts from (sr/s0) and, once
+# trained, the first run's seed 1 (sr/s1).
+# Rule (a lead worth a second seed): the continued student is at least sr/s0 + 2 points at 20 AND at 40
+# constant-velocity targets. Reported whatever the rule says: every cell, both dynamics, and one target.
+cd /work/main && source /work/venv/bin/activate
+MODE=${1:-eval}
+if [ "$MODE" = train ]; then
+  mkdir -p /work/runs/sl
+  taskset -c 0 python -m jaxclass.train --preset distill --network attention --net init_from=/work/runs/sr/s0 \
+    --net init_seed=0 --teacher search --teacher-prior student --teacher-setting samples=8 \
+    --teacher-setting horizon=12 --teacher-setting perturb_space=raw --distill-steps 98304 \
+    --distill-learning-rate 1e-4 --phases 4096:20:40 --learning-rate 1e-5 --seed 912 --closing-episodes 0 \
+    --out /work/runs/sl/s0 > /work/runs/sl/train-s0.log 2>&1
+  exit
+fi
+OUT=/work/runs/sl/eval
+P=attention,attention_ft40,/work/runs/sr/s0,/work/runs/sr/s1,/work/runs/sl/s0
+D=${2:-constant_velocity}
+C=${3:-0}
+taskset -c $C python -m jaxclass.evaluate --policy $P --targets 5,10,20,40 --episodes 40 --seed 5909 \
+  --dynamics $D --out $OUT-$D > $OUT-$D.log 2>&1
+taskset -c $C python -m jaxclass.evaluate --policy $P --targets 1 --episodes 400 --seed 5910 \
+  --dynamics $D --out $OUT-one-$D > $OUT-one-$D.log 2>&1
