@@ -127,13 +127,28 @@ def build_state():
     return make_state
 
 
-# Files with the longest tests (end-to-end CLI runs, several processes, a learning run), measured
-# with `--durations`. pytest-xdist hands out whole files (`--dist loadfile`) in collection order, so
-# these go first: the two workers then finish close together instead of one waiting on a long file.
-LONG_FILES_FIRST = ("test_sharding.py", "test_ppo_learns.py", "test_train_env.py", "test_train_cli.py",
-                    "test_distill.py", "test_evaluate.py", "test_perception.py")
+# Seconds each file's default-run tests take (setup + call summed from `--durations`, a 2-worker run
+# of the suite on the Intel Xeon 2.0 GHz, persistent cache as below). pytest-xdist hands out whole files (`--dist loadfile`)
+# in collection order (`--no-loadscope-reorder` in pyproject.toml: its default reorder, by number of
+# tests per file, put one-test files that take 20-30 s last), so the heaviest go first
+# (longest-processing-time first) and the two workers finish close together. A file not listed
+# counts as FILE_SECONDS_DEFAULT; an out-of-date figure only costs balance, never correctness.
+FILE_SECONDS = {
+    "test_env.py": 94, "test_mpc.py": 75, "test_team_policy.py": 75, "test_nets.py": 73,
+    "test_evaluate.py": 70, "test_perception.py": 62, "test_team.py": 56, "test_distill.py": 52,
+    "test_batch.py": 48, "test_pretrained.py": 48, "test_attention_batched.py": 47, "test_policies.py": 44,
+    "test_wrappers.py": 41, "test_social_forces.py": 41, "test_numpy_peer.py": 40, "test_ppo.py": 37,
+    "test_collisions.py": 33, "test_gymnax_env.py": 31, "test_sharding.py": 30, "test_files.py": 29,
+    "test_goal_walkers.py": 28, "test_search.py": 28, "test_train_cli.py": 27, "test_calibration.py": 24,
+    "test_render.py": 23, "test_examples.py": 22, "test_fusion.py": 22, "test_multi_agent.py": 20,
+    "test_train_env.py": 20, "test_classifier.py": 19, "test_pose_library.py": 19, "test_conflation.py": 17,
+    "test_reset.py": 15, "test_observation_model.py": 12, "test_occlusion.py": 8, "test_planner.py": 6,
+    "test_commands.py": 5, "test_export_pretrained.py": 3,
+}
+FILE_SECONDS_DEFAULT = 10
 
 
 def pytest_collection_modifyitems(config, items):
-    rank = {name: i for i, name in enumerate(LONG_FILES_FIRST)}
-    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: order within a file kept
+    def seconds(item):
+        return FILE_SECONDS.get(item.path.name, FILE_SECONDS_DEFAULT)
+    items.sort(key=lambda item: -seconds(item))  # stable: order within a file kept
