@@ -35,6 +35,7 @@ def _rollout(key, params, n_envs, n_steps):
 
 
 rollout = jax.jit(_rollout, static_argnums=(1, 2, 3), compiler_options=OPTIMISED)  # 1024 x 450 steps: runtime-bound
+small_rollout = jax.jit(_rollout, static_argnums=(1, 2, 3))  # small shapes are compile-bound: the tests' level 0
 
 
 @pytest.fixture(scope="module")
@@ -73,9 +74,9 @@ def test_info_statistics_are_consistent(long_rollout):
 
 
 def test_same_key_same_result():
-    a = rollout(jax.random.PRNGKey(7), P, 8, 30)
-    b = rollout(jax.random.PRNGKey(7), P, 8, 30)
-    c = rollout(jax.random.PRNGKey(8), P, 8, 30)
+    a = small_rollout(jax.random.PRNGKey(7), P, 8, 30)
+    b = small_rollout(jax.random.PRNGKey(7), P, 8, 30)
+    c = small_rollout(jax.random.PRNGKey(8), P, 8, 30)
     chex.assert_trees_all_equal(a, b)
     assert not np.array_equal(np.asarray(a[0].drone_pos), np.asarray(c[0].drone_pos))
 
