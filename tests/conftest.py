@@ -132,7 +132,8 @@ def build_state():
 # in collection order (`--no-loadscope-reorder` in pyproject.toml: its default reorder, by number of
 # tests per file, put one-test files that take 20-30 s last), so the heaviest go first
 # (longest-processing-time first) and the two workers finish close together. A file not listed
-# counts as FILE_SECONDS_DEFAULT; an out-of-date figure only costs balance, never correctness.
+# counts as FILE_SECONDS_DEFAULT (test_structure asks for every file); an out-of-date figure only costs
+# balance, never correctness.
 FILE_SECONDS = {
     "test_env.py": 94, "test_mpc.py": 75, "test_team_policy.py": 75, "test_nets.py": 73,
     "test_evaluate.py": 70, "test_perception.py": 62, "test_team.py": 56, "test_distill.py": 52,
@@ -143,7 +144,9 @@ FILE_SECONDS = {
     "test_render.py": 23, "test_examples.py": 22, "test_fusion.py": 22, "test_multi_agent.py": 20,
     "test_train_env.py": 20, "test_classifier.py": 19, "test_pose_library.py": 19, "test_conflation.py": 17,
     "test_reset.py": 15, "test_observation_model.py": 12, "test_occlusion.py": 8, "test_planner.py": 6,
-    "test_commands.py": 5, "test_export_pretrained.py": 3,
+    "test_commands.py": 5, "test_export_pretrained.py": 3, "test_quadrotor_env.py": 20, "test_params.py": 5,
+    "test_pool_results.py": 2, "test_settings.py": 1, "test_structure.py": 1, "test_top_down.py": 1,
+    "test_train_stages.py": 1, "test_ppo_learns.py": 0,
 }
 FILE_SECONDS_DEFAULT = 10
 

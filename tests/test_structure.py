@@ -32,3 +32,12 @@ def test_no_private_name_imported_from_another_package():
 
 def test_the_checks_see_the_package():
     assert len(list(PKG.rglob("*.py"))) > 40 and _package(PKG / "sim" / "env.py") == "jaxclass.sim"
+
+
+def test_every_test_file_has_a_weight_for_the_schedule():
+    """conftest.FILE_SECONDS orders the files for the two workers: a new file gets an entry, a gone one loses it."""
+    from conftest import FILE_SECONDS
+
+    files = {p.name for p in Path(__file__).parent.glob("test_*.py")}
+    assert not files - set(FILE_SECONDS), sorted(files - set(FILE_SECONDS))
+    assert not set(FILE_SECONDS) - files, sorted(set(FILE_SECONDS) - files)
