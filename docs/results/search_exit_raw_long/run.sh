@@ -15,6 +15,12 @@
 # trained, the first run's seed 1 (sr/s1).
 # Rule (a lead worth a second seed): the continued student is at least sr/s0 + 2 points at 20 AND at 40
 # constant-velocity targets. Reported whatever the rule says: every cell, both dynamics, and one target.
+# Ship rule for the first run's two seeds (sr/s0, sr/s1; written 2026-12-18 14:55, before seed 1 finished or was
+# evaluated anywhere). Decided on this set, where neither seed has been looked at (seed 5707 had seed 0's figures
+# before seed 1 existed; its two-seed mean is reported, not decisive). Mean of the 2 seeds, % classified at 75 s:
+# ship as `attention_exit` (beside `attention` and `attention_ft40`, the way ft40 shipped) iff (a) >= attention_ft40
+# + 2 points at 20 AND 40 cv targets, (b) not below attention_ft40 at 20 and 40 sf, (c) within 1.5 points of
+# `attention` at 5 and 10 under both dynamics, (d) each seed >= 99.5% of the 400 one-target episodes under both.
 cd /work/main && source /work/venv/bin/activate
 MODE=${1:-eval}
 if [ "$MODE" = train ]; then

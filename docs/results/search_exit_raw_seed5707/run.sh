@@ -38,6 +38,25 @@ if [ "$MODE" = train1 ]; then
     --out /work/runs/sr/s1 > /work/runs/sr/train-s1.log 2>&1
   exit
 fi
+# Seed 1 (sr/s1, finished from resume_s1 in session 15), alone on the same episodes, then merged into the folders
+# above (method "s1" beside "s0"): `bash run.sh eval1` (both dynamics side by side, one per core).
+if [ "$MODE" = eval1 ]; then
+  OUT1=/work/runs/sr/eval1
+  for D in constant_velocity social_forces; do
+    C=$([ $D = constant_velocity ] && echo 0 || echo 1)
+    ( taskset -c $C python -m jaxclass.evaluate --policy /work/runs/sr/s1 --targets 5,10,20,40 --episodes 40 \
+        --seed 5707 --dynamics $D --out $OUT1-$D > $OUT1-$D.log 2>&1
+      taskset -c $C python -m jaxclass.evaluate --policy /work/runs/sr/s1 --targets 1 --episodes 400 --seed 5708 \
+        --dynamics $D --out $OUT1-one-$D > $OUT1-one-$D.log 2>&1 ) &
+  done
+  wait
+  for D in constant_velocity social_forces; do
+    for S in "" one-; do
+      python -m jaxclass.evaluate --merge docs/results/search_exit_raw_seed5707/$S$D,$OUT1-$S$D --out $OUT1-merged-$S$D
+    done
+  done
+  exit
+fi
 # How it was run (12:20-12:45): the three policies already trained (this P without the last) on core 1 while seed 0
 # finished, then seed 0 alone on the same content-keyed episodes, merged per dynamics (`evaluate --merge`); in the
 # results, "trained" is the box student and "s0" the raw student.
