@@ -33,10 +33,20 @@ if [ "$MODE" = train ]; then
   exit
 fi
 OUT=/work/runs/sl/eval
-P=attention,attention_ft40,/work/runs/sr/s0,/work/runs/sr/s1,/work/runs/sl/s0
+# How it was run: the four policies that existed first (`bash run.sh evalA DYN CORE`), then the continued student
+# alone (`bash run.sh evalB DYN CORE`), merged per dynamics (`evaluate --merge`; content-keyed episodes, so the same
+# as one run of all five).
+if [ "$MODE" = evalA ]; then P=attention,attention_ft40,/work/runs/sr/s0,/work/runs/sr/s1; SUF=A
+elif [ "$MODE" = evalB ]; then P=/work/runs/sl/s0; SUF=B
+else P=attention,attention_ft40,/work/runs/sr/s0,/work/runs/sr/s1,/work/runs/sl/s0; SUF=; fi
 D=${2:-constant_velocity}
 C=${3:-0}
 taskset -c $C python -m jaxclass.evaluate --policy $P --targets 5,10,20,40 --episodes 40 --seed 5909 \
-  --dynamics $D --out $OUT-$D > $OUT-$D.log 2>&1
+  --dynamics $D --out $OUT$SUF-$D > $OUT$SUF-$D.log 2>&1
 taskset -c $C python -m jaxclass.evaluate --policy $P --targets 1 --episodes 400 --seed 5910 \
-  --dynamics $D --out $OUT-one-$D > $OUT-one-$D.log 2>&1
+  --dynamics $D --out $OUT$SUF-one-$D > $OUT$SUF-one-$D.log 2>&1
+if [ "$MODE" = evalB ]; then
+  for S in "" one-; do
+    python -m jaxclass.evaluate --merge $OUT"A"-$S$D,$OUT"B"-$S$D --out $OUT-$S$D
+  done
+fi
