@@ -34,10 +34,11 @@ if [ "$MODE" = train ]; then
 fi
 OUT=/work/runs/sl/eval
 # How it was run: the four policies that existed first (`bash run.sh evalA DYN CORE`), then the continued student
-# alone (`bash run.sh evalB DYN CORE`), merged per dynamics (`evaluate --merge`; content-keyed episodes, so the same
+# alone (`bash run.sh evalB DYN CORE`; in the results "s0" / "s1" are the first run's seeds, "exit_long" the
+# continued student), merged per dynamics (`evaluate --merge`; content-keyed episodes, so the same
 # as one run of all five).
 if [ "$MODE" = evalA ]; then P=attention,attention_ft40,/work/runs/sr/s0,/work/runs/sr/s1; SUF=A
-elif [ "$MODE" = evalB ]; then P=/work/runs/sl/s0; SUF=B
+elif [ "$MODE" = evalB ]; then P=/work/runs/sl/exit_long; SUF=B  # a link to sl/s0: a name apart from sr/s0
 else P=attention,attention_ft40,/work/runs/sr/s0,/work/runs/sr/s1,/work/runs/sl/s0; SUF=; fi
 D=${2:-constant_velocity}
 C=${3:-0}
