@@ -46,6 +46,9 @@ taskset -c $C python -m jaxclass.evaluate --policy $P --targets 5,10,20,40 --epi
   --dynamics $D --out $OUT$SUF-$D > $OUT$SUF-$D.log 2>&1
 taskset -c $C python -m jaxclass.evaluate --policy $P --targets 1 --episodes 400 --seed 5910 \
   --dynamics $D --out $OUT$SUF-one-$D > $OUT$SUF-one-$D.log 2>&1
+# (The link did not give the continued student its own name: evaluate names a folder by its resolved path, so
+# evalB's method came out "s0" like sr/s0; rename.py renamed it "exit_long" in evalB's results.json, then the
+# merges below were run by hand once evalA had finished.)
 if [ "$MODE" = evalB ]; then
   for S in "" one-; do
     python -m jaxclass.evaluate --merge $OUT"A"-$S$D,$OUT"B"-$S$D --out $OUT-$S$D
