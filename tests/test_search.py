@@ -112,6 +112,8 @@ def test_raw_space_labels_are_unbiased_past_the_bound_and_box_labels_are_not():
     search's actions (its DAgger labels) are never above the bound and below it whenever a perturbation was chosen:
     one-sided. The "raw" search's actions are the prior's mean plus the chosen perturbation, whose mean is 0 here
     (the score cannot see component 0 past the bound): within 4 standard errors of the perturbations' spread."""
+    # margins over 12 other key sets (PRNGKey(100 + i), XLA levels 0 and 2 alike): box means 0.82-0.87 (< 0.97),
+    # 64-79 of 96 plans perturbed (>= 24), raw offsets' mean within +-0.067 of 0 (bound 0.163)
     box, raw = _first_actions("box", _PAST), _first_actions("raw", _PAST)
     assert np.all(box[:, 0] <= 1.0) and np.mean(box[:, 0]) < 0.97
     offset = raw[:, 0] - _PAST
