@@ -129,11 +129,12 @@ def build_state():
 
 # Seconds each file's default-run tests take (setup + call summed from `--durations=0` over a 2-worker
 # run of the suite on the Intel Xeon 2.0 GHz, persistent cache as below; 1,002 s in all, 532 s wall).
-# pytest-xdist hands out whole files (`--dist loadfile`) in collection order (`--no-loadscope-reorder` in pyproject.toml: its default reorder, by number of
-# tests per file, put one-test files that take 20-30 s last), so the heaviest go first
-# (longest-processing-time first) and the two workers finish close together. A file not listed
-# counts as FILE_SECONDS_DEFAULT (test_structure asks for every file); 0 where every test is `slow` or
-# takes under 5 ms. An out-of-date figure only costs balance, never correctness.
+# pytest-xdist hands out whole files (`--dist loadfile`) in collection order (`--no-loadscope-reorder`
+# in pyproject.toml: its default reorder, by number of tests per file, put one-test files that take
+# 20-30 s last), so the heaviest go first (longest-processing-time first) and the two workers finish
+# close together. A file not listed counts as FILE_SECONDS_DEFAULT (test_structure asks for every
+# file); 0 where every test is `slow` or takes under 5 ms. An out-of-date figure only costs balance,
+# never correctness.
 FILE_SECONDS = {
     "test_mpc.py": 90, "test_nets.py": 71, "test_team_policy.py": 71, "test_env.py": 70, "test_evaluate.py": 53,
     "test_perception.py": 46, "test_pretrained.py": 35, "test_distill.py": 32, "test_team.py": 31,
