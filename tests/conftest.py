@@ -127,27 +127,26 @@ def build_state():
     return make_state
 
 
-# Seconds each file's default-run tests take (setup + call summed from `--durations=0` over a 2-worker
-# run of the suite on the Intel Xeon 2.0 GHz, persistent cache as below; 1,002 s in all, 532 s wall).
-# pytest-xdist hands out whole files (`--dist loadfile`) in collection order (`--no-loadscope-reorder`
-# in pyproject.toml: its default reorder, by number of tests per file, put one-test files that take
-# 20-30 s last), so the heaviest go first (longest-processing-time first) and the two workers finish
-# close together. A file not listed counts as FILE_SECONDS_DEFAULT (test_structure asks for every
-# file); 0 where every test is `slow` or takes under 5 ms. An out-of-date figure only costs balance,
-# never correctness.
+# Seconds each file's default-run tests take (setup + call summed from `--durations`, a 2-worker run
+# of the suite on the Intel Xeon 2.0 GHz, persistent cache as below). pytest-xdist hands out whole files (`--dist loadfile`)
+# in collection order (`--no-loadscope-reorder` in pyproject.toml: its default reorder, by number of
+# tests per file, put one-test files that take 20-30 s last), so the heaviest go first
+# (longest-processing-time first) and the two workers finish close together. A file not listed
+# counts as FILE_SECONDS_DEFAULT (test_structure asks for every file); an out-of-date figure only costs
+# balance, never correctness.
 FILE_SECONDS = {
-    "test_mpc.py": 90, "test_nets.py": 71, "test_team_policy.py": 71, "test_env.py": 70, "test_evaluate.py": 53,
-    "test_perception.py": 46, "test_pretrained.py": 35, "test_distill.py": 32, "test_team.py": 31,
-    "test_policies.py": 31, "test_numpy_peer.py": 29, "test_attention_batched.py": 29, "test_wrappers.py": 29,
-    "test_search.py": 28, "test_batch.py": 25, "test_social_forces.py": 25, "test_collisions.py": 24,
-    "test_pose_library.py": 24, "test_ppo.py": 24, "test_files.py": 24, "test_train_cli.py": 21,
-    "test_sharding.py": 20, "test_gymnax_env.py": 17, "test_calibration.py": 16, "test_goal_walkers.py": 15,
-    "test_render.py": 14, "test_fusion.py": 13, "test_train_env.py": 13, "test_reset.py": 12,
-    "test_classifier.py": 12, "test_examples.py": 10, "test_multi_agent.py": 9, "test_conflation.py": 9,
-    "test_occlusion.py": 8, "test_planner.py": 7, "test_observation_model.py": 5, "test_commands.py": 5,
-    "test_export_pretrained.py": 1, "test_top_down.py": 1, "test_structure.py": 1, "test_settings.py": 0,
-    "test_train_stages.py": 0, "test_pool_results.py": 0, "test_quadrotor_env.py": 0, "test_params.py": 0,
-    "test_ppo_learns.py": 0,
+    "test_env.py": 94, "test_mpc.py": 75, "test_team_policy.py": 75, "test_nets.py": 73,
+    "test_evaluate.py": 70, "test_perception.py": 62, "test_team.py": 56, "test_distill.py": 52,
+    "test_batch.py": 48, "test_pretrained.py": 48, "test_attention_batched.py": 47, "test_policies.py": 44,
+    "test_wrappers.py": 41, "test_social_forces.py": 41, "test_numpy_peer.py": 40, "test_ppo.py": 37,
+    "test_collisions.py": 33, "test_gymnax_env.py": 31, "test_sharding.py": 30, "test_files.py": 29,
+    "test_goal_walkers.py": 28, "test_search.py": 28, "test_train_cli.py": 27, "test_calibration.py": 24,
+    "test_render.py": 23, "test_examples.py": 22, "test_fusion.py": 22, "test_multi_agent.py": 20,
+    "test_train_env.py": 20, "test_classifier.py": 19, "test_pose_library.py": 19, "test_conflation.py": 17,
+    "test_reset.py": 15, "test_observation_model.py": 12, "test_occlusion.py": 8, "test_planner.py": 6,
+    "test_commands.py": 5, "test_export_pretrained.py": 3, "test_quadrotor_env.py": 20, "test_params.py": 5,
+    "test_pool_results.py": 2, "test_settings.py": 1, "test_structure.py": 1, "test_top_down.py": 1,
+    "test_train_stages.py": 1, "test_ppo_learns.py": 0,
 }
 FILE_SECONDS_DEFAULT = 10
 
