@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28 item 2, "DAgger ... then PPO": written before the runs started (2026-12-18 17:50 UTC).
+# Issue 28 item 2, "DAgger ... then PPO": written before the runs started (2026-12-18 17:39 UTC).
 # attention_exit (ft40 + raw-label search DAgger, 2 seeds) + the ft40 recipe's PPO on 1-40 targets (lr 1e-4 -> 0
 # linear), one run per seed, side by side, one core each:
 #   python -m jaxclass.train --preset distill --network attention --net init_from=attention_exit --net init_seed=S \
