@@ -191,7 +191,8 @@ def test_a_two_seed_method_reports_the_seeds_mean_curves_and_standard_error():
 
 def test_run_folders_of_the_same_name_are_told_apart_and_one_listed_twice_is_an_error(tmp_path):
     """runs/ft40/s0 and runs/sd/s0 are two methods (results are keyed by name: one silently replaced the other
-    before), named by the shortest path tails that differ; a policy listed twice is a clear error."""
+    before), named by the shortest path tails that differ (of the path as written: a link is named by its own name); a policy
+    listed twice is a clear error."""
     from jaxclass import nets
     from jaxclass.policies import save_policy
     from jaxclass.policies.by_name import PolicySpecError, resolve_policies
@@ -205,6 +206,10 @@ def test_run_folders_of_the_same_name_are_told_apart_and_one_listed_twice_is_an_
         save_policy(run / "policy.npz", "deepsets", EnvParams().obs_dim, params)
     names = [p.name for p in resolve_policies(",".join(["handcrafted"] + [str(r) for r in runs]))]
     assert names == ["handcrafted", "a/s0", "b/s0", "s1", "x/a/s9", "y/a/s9"]
-    for spec, twice in ((f"{runs[0]},{tmp_path}/b/../a/s0", "'s0' twice"), ("handcrafted,handcrafted", "'handcrafted'")):
+    # a link names the run it is (a symlink renames a run folder), and a link beside its target is one policy twice
+    (tmp_path / "best").symlink_to(runs[1])
+    assert [p.name for p in resolve_policies(f"{tmp_path}/best,{runs[0]}")] == ["best", "s0"]
+    for spec, twice in ((f"{runs[0]},{tmp_path}/b/../a/s0", "'s0' twice"), ("handcrafted,handcrafted", "'handcrafted'"),
+                        (f"{runs[1]},{tmp_path}/best", "'best' twice")):
         with pytest.raises(PolicySpecError, match=twice):
             resolve_policies(spec)
