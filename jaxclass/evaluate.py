@@ -159,7 +159,8 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
 
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m jaxclass.evaluate", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", default="random,handcrafted", help="built-in or shipped names or run folders, comma-separated (a run folder is named by "
+    ap.add_argument("--policy", default="random,handcrafted",
+                    help="built-in or shipped names or run folders, comma-separated (a run folder is named by "
                     "its folder name, or as many path parts as tell it from the others: a symlink names a run)")
     ap.add_argument("--targets", default=DEFAULT_TARGETS)
     ap.add_argument("--episodes", type=int, default=50)
