@@ -60,7 +60,7 @@ def resolve_policies(spec: str, search_texts: list[str] = ()) -> list[NamedPolic
     names = [s for s in spec.split(",") if s]
     if search_texts and SEARCH not in names:
         raise PolicySpecError("--search sets the search's fields: add 'search' to --policy")
-    out, folders, same = [], {}, {}
+    out, folders, leads_to = [], {}, {}
     for name in names:
         if name == SEARCH:
             out.append(search_policies(search_texts))
@@ -84,20 +84,20 @@ def resolve_policies(spec: str, search_texts: list[str] = ()) -> list[NamedPolic
                 trained = load_policy(Path(name) / POLICY_FILE)
             except ArtifactError as err:
                 raise PolicySpecError(f"--policy: {err} (a run folder has policy.npz once its training ended)")
-            # named by the path as written (a link names its own run), told twice by where it leads
-            folders[len(out)], same[len(out)] = Path(os.path.abspath(name)), Path(name).resolve()
+            # named by the path as written (a link names its own run); "listed twice" compares where it leads
+            folders[len(out)], leads_to[len(out)] = Path(os.path.abspath(name)), Path(name).resolve()
             name = Path(name).name
         out.append(NamedPolicy(name, trained.policies(), trained.env,
                                getattr(trained.network_config, "max_targets", None)))
-    return _told_apart(out, folders, same)
+    return _told_apart(out, folders, leads_to)
 
 
-def _told_apart(named: list[NamedPolicy], folders: dict, same: dict) -> list[NamedPolicy]:
+def _told_apart(named: list[NamedPolicy], folders: dict, leads_to: dict) -> list[NamedPolicy]:
     """`named` with every run folder named by as many of its path's last parts as tell it from the
     others (runs/ft40/s0 and runs/sd/s0 become ft40/s0 and sd/s0: the results are keyed by name, and
     one would silently replace the other); a policy listed twice (two paths to one folder included) is a
-    PolicySpecError. `folders`: the run folders' paths as written, made absolute; `same`: where they lead."""
-    paths = [same.get(i, Path(p.name)) for i, p in enumerate(named)]
+    PolicySpecError. `folders`: the run folders' paths as written, made absolute; `leads_to`: where they lead."""
+    paths = [leads_to.get(i, Path(p.name)) for i, p in enumerate(named)]
     for i, path in enumerate(paths):
         if paths.index(path) != i:
             raise PolicySpecError(f"--policy names {named[i].name!r} twice")
