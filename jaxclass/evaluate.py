@@ -175,6 +175,9 @@ def _parser() -> argparse.ArgumentParser:
                          "methods, every target for set policies)")
     ap.add_argument("--search", action="append", default=[], metavar="FIELD=VALUE",
                     help="a setting of --policy search (jaxclass.policies.search.Search), e.g. samples=32 (repeatable)")
+    ap.add_argument("--search-prior", metavar="NAME",
+                    help="the shipped policy --policy search is built around (default attention; another is "
+                         "reported as search_NAME), e.g. attention_exit")
     ap.add_argument("--seed", type=int, default=0, help="episodes of a cell: keyed by (seed, dynamics, target count)")
     ap.add_argument("--time-s", type=float, default=75.0, help="time at which the classified share is read (s)")
     ap.add_argument("--out", type=Path, default=Path("eval"))
@@ -199,7 +202,7 @@ def _evaluated(args) -> dict:
         raise UsageError(f"--episodes must be >= 1, got {args.episodes}")
     if not 0 < args.time_s <= EnvParams().max_steps * EnvParams().dt:
         raise UsageError(f"--time-s must be in (0, {EnvParams().max_steps * EnvParams().dt:g}], got {args.time_s}")
-    named = resolve_policies(args.policy, args.search)
+    named = resolve_policies(args.policy, args.search, args.search_prior)
     if not named:
         raise UsageError("--policy: give at least one policy")
     targets = _ints(args.targets)

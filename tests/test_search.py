@@ -153,6 +153,27 @@ def test_evaluate_runs_the_search_and_names_bad_settings(tmp_path, capsys):
         assert e.value.code == 2 and says in capsys.readouterr().err
 
 
+def test_search_prior_builds_the_search_around_that_shipped_policy_and_refuses_others():
+    """`evaluate --policy search --search-prior attention_exit`: one search per training seed of that policy, with its
+    weights, reported as `search_attention_exit`; the default prior keeps the name `search`; a prior with memory or
+    several agents, or a prior without `search` in --policy, is a PolicySpecError naming --search-prior."""
+    from jaxclass.policies.by_name import PolicySpecError, resolve_policies
+    from jaxclass.policies.networks import load_shipped
+
+    (named,) = resolve_policies("search", ["samples=4"], "attention_exit")
+    shipped = load_shipped("attention_exit")
+    assert named.name == "search_attention_exit" and len(named.policies) == 2
+    for i, policy in enumerate(named.policies):
+        assert policy.samples == 4 and policy.name == named.name
+        got, want = jax.tree_util.tree_leaves(policy.net_params), jax.tree_util.tree_leaves(shipped.params)
+        assert all(np.array_equal(g, w[i]) for g, w in zip(got, want))
+    assert resolve_policies("search")[0].name == "search"
+    for spec, prior, says in (("search", "lstm", "--search-prior"), ("search", "nothing", "--search-prior"),
+                              ("attention", "attention_exit", "add 'search' to --policy")):
+        with pytest.raises(PolicySpecError, match=says):
+            resolve_policies(spec, [], prior)
+
+
 def test_expert_iteration_pieces_the_search_teacher_and_the_warm_start():
     """`--teacher search`: the search around the shipped attention policy's first seed; `--net
     init_from=attention` starts the attention network (for PPO and for DAgger) as that policy."""

@@ -39,31 +39,43 @@ class NamedPolicy:
     fixed_targets: int | None = None
 
 
-def search_policies(search_texts: list[str] = ()) -> NamedPolicy:
+SEARCH_PRIORS = ("attention", "attention_cnn", "attention_exit", "attention_ft40", "deepsets", "deepsets_distill",
+                 "deepsets_recipe")
+"""Shipped policies the search can be built around (`--search-prior`): set networks with no memory, one agent."""
+
+
+def search_policies(search_texts: list[str] = (), prior: str | None = None) -> NamedPolicy:
     """`search`: the search (`jaxclass.policies.search`) around each training seed of the shipped
-    attention policy, its settings from `--search FIELD=VALUE` assignments (a PolicySpecError
-    names the flag and the field)."""
+    policy `prior` (default the shipped attention policy; named `search_<prior>` otherwise), its settings
+    from `--search FIELD=VALUE` assignments (a PolicySpecError names the flag and the field)."""
     from jaxclass.policies.search import PRIOR, SETTINGS, around_shipped, with_settings
 
-    policies = around_shipped(PRIOR)
+    prior = prior or PRIOR
+    if prior not in SEARCH_PRIORS:
+        raise PolicySpecError(f"--search-prior: the search is built around a shipped set network with no memory, "
+                              f"one of {', '.join(SEARCH_PRIORS)}; got {prior!r}")
+    policies = around_shipped(prior)
     try:
         first = with_settings(policies[0], search_texts, "--search")
     except ValueError as err:
         raise PolicySpecError(str(err)) from None
     changes = {name: getattr(first, name) for name in SETTINGS}
-    return NamedPolicy(SEARCH, [dataclasses.replace(p, **changes) for p in policies], load_shipped(PRIOR).env)
+    name = SEARCH if prior == PRIOR else f"{SEARCH}_{prior}"
+    return NamedPolicy(name, [dataclasses.replace(p, **changes, name=name) for p in policies], load_shipped(prior).env)
 
 
-def resolve_policies(spec: str, search_texts: list[str] = ()) -> list[NamedPolicy]:
+def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str | None = None) -> list[NamedPolicy]:
     """Comma-separated names -> one `NamedPolicy` each, in order (`search` with its
-    `--search FIELD=VALUE` settings)."""
+    `--search FIELD=VALUE` settings, around `search_prior`)."""
     names = [s for s in spec.split(",") if s]
     if search_texts and SEARCH not in names:
         raise PolicySpecError("--search sets the search's fields: add 'search' to --policy")
+    if search_prior is not None and SEARCH not in names:
+        raise PolicySpecError("--search-prior is the prior of --policy search: add 'search' to --policy")
     out, folders, leads_to = [], {}, {}
     for name in names:
         if name == SEARCH:
-            out.append(search_policies(search_texts))
+            out.append(search_policies(search_texts, search_prior))
             continue
         if name in BUILTIN:
             out.append(NamedPolicy(name, [BUILTIN[name]]))
