@@ -3,6 +3,7 @@ reference, the prior recovered without perturbations, the plan never worse than 
 simulated draws, settings checks and `evaluate --policy search`. (Whether it beats the policy is
 an experiment: docs/search.md.)"""
 
+import dataclasses
 import functools
 
 import jax
@@ -133,7 +134,8 @@ def test_raw_and_box_fly_the_same_where_the_prior_is_inside_the_box():
 
 
 @pytest.mark.parametrize("field,value", [("samples", 1), ("horizon", 0), ("noise", -0.1), ("gamma", 1.5),
-                                         ("replan", 4), ("perturb_steps", 7), ("perturb_space", "out")])
+                                         ("replan", 4), ("perturb_steps", 7), ("perturb_space", "out"),
+                                         ("temperature", -0.1)])
 def test_bad_settings_name_the_field(field, value):
     with pytest.raises(ValueError, match=field):
         Search(APPLY, NET_PARAMS, **dict(SMALL, **{field: value}))
@@ -151,6 +153,28 @@ def test_evaluate_runs_the_search_and_names_bad_settings(tmp_path, capsys):
         with pytest.raises(SystemExit) as e:
             evaluate_main(argv + ["--out", str(tmp_path / "f")])
         assert e.value.code == 2 and says in capsys.readouterr().err
+
+
+def test_combine_is_the_best_candidate_or_a_softmax_of_standardised_scores():
+    """`Search.combine`: temperature 0 returns the best-scoring candidate; temperature t the candidates' mean weighted
+    by softmax(z / t), z = (score - max) / std (a NumPy reference); the weights do not depend on the scores' scale or
+    offset, and a very high temperature gives the plain mean."""
+    rng = np.random.default_rng(3)
+    cands = rng.normal(size=(5, 3, 3)).astype(np.float32)
+    scores = np.array([1.0, 4.0, -2.0, 3.5, 0.0], np.float32)
+    best = dataclasses.replace(SEARCH, temperature=0.0).combine(jnp.asarray(cands), jnp.asarray(scores))
+    np.testing.assert_array_equal(np.asarray(best), cands[1])
+    for t in (0.3, 1.0):
+        search = dataclasses.replace(SEARCH, temperature=t)
+        z = (scores - scores.max()) / (scores.std() + 1e-6)
+        w = np.exp(z / t) / np.exp(z / t).sum()
+        want = np.einsum("s,sij->ij", w, cands)
+        got = search.combine(jnp.asarray(cands), jnp.asarray(scores))
+        np.testing.assert_allclose(np.asarray(got), want, rtol=1e-5, atol=1e-6)
+        moved = search.combine(jnp.asarray(cands), jnp.asarray(10.0 * scores + 3.0))
+        np.testing.assert_allclose(np.asarray(moved), want, rtol=1e-4, atol=1e-5)
+    flat = dataclasses.replace(SEARCH, temperature=100.0).combine(jnp.asarray(cands), jnp.asarray(scores))
+    np.testing.assert_allclose(np.asarray(flat), cands.mean(axis=0), atol=0.02)
 
 
 def test_search_prior_builds_the_search_around_that_shipped_policy_and_refuses_others():

@@ -11,7 +11,8 @@ ends) plus, where `bootstrap`, gamma ** horizon times the prior network's value 
 last simulated state (its critic, trained with the same gamma): what the prior would collect
 after the horizon. The search then flies the best sequence's perturbations on top of the prior until the
 next plan. Sequence 0 is the prior itself and sequence 1 the previous plan's best, shifted by the
-steps flown, so the chosen plan never scores below the prior's on the simulated draws.
+steps flown, so the chosen plan never scores below the prior's on the simulated draws. With
+`temperature` > 0 it flies instead the candidates' score-weighted mean (`Search.combine`).
 
 Where the perturbation is added (`perturb_space`, a choice the paper does not make; docs/search.md):
 "box" flies clip(clip(mean) + delta): at a bound of the box every perturbation that changes the
@@ -57,6 +58,7 @@ class Search:
     gamma: float = 0.99  # discount of the score (the prior's training discount)
     bootstrap: bool = True  # add the prior's value of the last simulated state
     perturb_space: str = "box"  # "box": clip(clip(mean) + delta); "raw": mean + delta (module docstring)
+    temperature: float = 0.0  # 0: fly the best sequence; > 0: their score-weighted mean (`combine`)
     name: str = "search"
     stateful = True
 
@@ -67,6 +69,7 @@ class Search:
         check_int(self, "replan", 1, 10**4)
         check_float(self, "noise", 0.0, 2.0)
         check_float(self, "gamma", 0.0, 1.0)
+        check_float(self, "temperature", 0.0, 100.0)
         if self.perturb_space not in ("box", "raw"):
             raise ValueError(f"Search.perturb_space must be 'box' or 'raw', got {self.perturb_space!r}")
         if self.replan > self.perturb_steps:
@@ -120,7 +123,18 @@ class Search:
         k_eps, k_sim = jax.random.split(key)
         eps = self.noise * jax.random.normal(k_eps, (self.samples - 2, self.perturb_steps, 3))
         cands = jnp.concatenate([jnp.zeros((1, self.perturb_steps, 3)), previous[None], eps])
-        return cands[jnp.argmax(self.scores(k_sim, state, params, cands))]
+        return self.combine(cands, self.scores(k_sim, state, params, cands))
+
+    def combine(self, cands, scores):
+        """The plan from (S, perturb_steps, 3) candidates and their (S,) scores: the best one where
+        `temperature` is 0; else their mean weighted by softmax(z / temperature), z the scores
+        standardised over the candidates (path-integral / MPPI weights, scale-free): a label that
+        averages what every sampled sequence says instead of the luckiest one (docs/search.md)."""
+        if self.temperature == 0.0:
+            return cands[jnp.argmax(scores)]
+        z = (scores - jnp.max(scores)) / (jnp.std(scores) + 1e-6)
+        w = jax.nn.softmax(z / self.temperature)
+        return jnp.tensordot(w, cands, axes=1)
 
     def __call__(self, key, obs, state, params, carry):
         current, flown = carry
