@@ -24,3 +24,5 @@ python -m jaxclass.evaluate --policy search $COMMON --search samples=32 --search
     --search perturb_space=raw --out $OUT/s32_h24
 python -m jaxclass.evaluate --policy search $COMMON --search samples=32 --search horizon=48 \
     --search perturb_space=raw --out $OUT/s32_h48
+# Added after the runs: the 32x48 call was run at 20 targets only (--targets 20), for time; by (b) it fails at 20
+# (82.2 against cheap + 3 = 82.9) whatever its 40-target cell gives.
