@@ -39,29 +39,26 @@ class NamedPolicy:
     fixed_targets: int | None = None
 
 
-SEARCH_PRIORS = ("attention", "attention_cnn", "attention_exit", "attention_ft40", "deepsets", "deepsets_distill",
-                 "deepsets_recipe")
-"""Shipped policies the search can be built around (`--search-prior`): set networks with no memory, one agent."""
-
-
 def search_policies(search_texts: list[str] = (), prior: str | None = None) -> NamedPolicy:
     """`search`: the search (`jaxclass.policies.search`) around each training seed of the shipped
     policy `prior` (default the shipped attention policy; named `search_<prior>` otherwise), its settings
     from `--search FIELD=VALUE` assignments (a PolicySpecError names the flag and the field)."""
-    from jaxclass.policies.search import PRIOR, SETTINGS, around_shipped, with_settings
+    from jaxclass.policies.search import PRIOR, SET_NETWORKS, SETTINGS, around, with_settings
 
     prior = prior or PRIOR
-    if prior not in SEARCH_PRIORS:
-        raise PolicySpecError(f"--search-prior: the search is built around a shipped set network with no memory, "
-                              f"one of {', '.join(SEARCH_PRIORS)}; got {prior!r}")
-    policies = around_shipped(prior)
+    trained = load_shipped(prior) if prior in pretrained.available() else None
+    if trained is None or trained.network not in SET_NETWORKS:
+        raise PolicySpecError(f"--search-prior: the search is built around a shipped policy whose network is one of "
+                              f"{', '.join(SET_NETWORKS)} (a set network with no memory); got {prior!r}"
+                              + ("" if trained is None else f" (network {trained.network})"))
+    policies = around(trained)
     try:
         first = with_settings(policies[0], search_texts, "--search")
     except ValueError as err:
         raise PolicySpecError(str(err)) from None
     changes = {name: getattr(first, name) for name in SETTINGS}
     name = SEARCH if prior == PRIOR else f"{SEARCH}_{prior}"
-    return NamedPolicy(name, [dataclasses.replace(p, **changes, name=name) for p in policies], load_shipped(prior).env)
+    return NamedPolicy(name, [dataclasses.replace(p, **changes, name=name) for p in policies], trained.env)
 
 
 def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str | None = None) -> list[NamedPolicy]:

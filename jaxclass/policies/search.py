@@ -146,15 +146,23 @@ class Search:
         return action, (current, flown + 1)
 
 
-def around_shipped(name: str = PRIOR, **settings) -> list[Search]:
-    """One `Search` per training seed of the shipped policy `name`, with `settings`."""
-    from jaxclass.policies.networks import load_shipped
+SET_NETWORKS = ("attention", "deepsets")
+"""Networks a search can take as its prior: a set network with no memory, one agent."""
 
-    trained = load_shipped(name)
+
+def around(trained, **settings) -> list[Search]:
+    """One `Search` per training seed of `trained` (a `TrainedPolicy` of a `SET_NETWORKS` network), with `settings`."""
     _, apply = nets.make(trained.network, trained.network_config)
     seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
     return [Search(apply, jax.tree_util.tree_map(lambda x, i=i: x[i], trained.params), **settings)
             for i in range(seeds)]
+
+
+def around_shipped(name: str = PRIOR, **settings) -> list[Search]:
+    """One `Search` per training seed of the shipped policy `name`, with `settings`."""
+    from jaxclass.policies.networks import load_shipped
+
+    return around(load_shipped(name), **settings)
 
 
 SETTINGS = tuple(f.name for f in dataclasses.fields(Search) if f.name not in ("apply", "net_params", "name"))
