@@ -19,10 +19,11 @@ from jaxclass.features import NUM_FEATURES
 THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "deepsets_distill": 95.0, "lstm": 17.0, "single_target": 92.0,
               "attention_cnn": 92.0, "attention_team": 95.0, "lstm_distill": 95.0, "single_target_recipe": 95.0,
               "attention_ft40": 95.0, "deepsets_recipe": 92.0, "attention_exit": 95.0}
-# today: attention 100.0, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8, attention_cnn 96.7,
+# today: attention 100.0, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8, attention_cnn 98.3,
 # attention_team 100.0 (its 2 drones), lstm_distill 100.0, single_target_recipe 99.2, attention_ft40 100.0,
 # deepsets_recipe 96.7, attention_exit 100.0
-# (attention_cnn on the environment it records: the CNN in the loop with the mean pool, ten classes; 1.7% wrong)
+# (attention_cnn on the environment it records at its operating point, power 9: the CNN in the loop with the mean
+# pool, ten classes; 3.3% wrong, 4 of these 120 targets; 1.7% at power 6)
 EPISODES = EnvParams(min_targets=5, max_targets=5)
 
 
@@ -121,7 +122,7 @@ def test_a_cards_operating_point_is_set_on_top_of_the_training_environment(monke
         for field in {f.name for f in dataclasses.fields(EnvParams)} - {"randomize_beliefs"}:
             want = point.get(field, getattr(recorded, field)) if recorded is not None else None
             assert recorded is None or getattr(loaded, field) == want, (name, field)
-    assert load_shipped("attention_cnn").env.fusion_info_power == 6.0  # the shipped one's (trained with 4)
+    assert load_shipped("attention_cnn").env.fusion_info_power == 9.0  # the shipped one's (trained with 4)
     env = EnvParams(fusion_pool="mean")
     for point, match in (({"fusion_info_power": 6.0}, None), ({"no_such_field": 1}, "operating_point must map"),
                          ({"fusion_info_power": -1.0}, "fusion_info_power")):
