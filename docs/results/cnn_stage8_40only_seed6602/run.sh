@@ -6,8 +6,10 @@
 # (+1.4 to +2.9 points); more steps (stage 4), a longer value horizon (6) and the run-time power in training (7) bought
 # nothing. The bar that is still missed is at 40 targets, so this stage trains there only.
 #   python -m jaxclass.train --config CARD_CONFIG --net init_from=attention_cnn --net init_seed=S --seed 64S \
-#     --phases 1015808:40:40 --closing-episodes 0 --cpu-cores S --out /work/runs/s8/s8_sS
-# (CARD_CONFIG: the "config" entry of jaxclass/pretrained/attention_cnn.json written to a file.)
+#     --num-seeds 1 --phases 1015808:40:40 --closing-episodes 0 --cpu-cores S --out /work/runs/s8/s8_sS
+# (CARD_CONFIG: the "config" entry of jaxclass/pretrained/attention_cnn.json written to a file; it records num_seeds 2,
+# the two seeds of the shipped run, so --num-seeds 1: one seed per process, as in stages 1-7. Added 21:12 after a
+# first start trained two seeds per process; restarted, nothing measured.)
 # Set: seed 6602 (never used), 120 episodes per cell, 5/10/20/40 targets, both dynamics, content-keyed; every policy at
 # the shipped default operating point in force when the evaluation runs (the card's fusion_info_power: 6, or what the
 # seed-6601 rule of docs/results/cnn_operating_point_seed6601/run.sh makes it; the same for both policies).
@@ -21,7 +23,7 @@ if [ "$MODE" = train ]; then
   python3 -c "import json; json.dump(json.load(open('jaxclass/pretrained/attention_cnn.json'))['config'], open('/work/runs/s8/card_config.json', 'w'), indent=1)"
   for S in 0 1; do
     python -m jaxclass.train --config /work/runs/s8/card_config.json --net init_from=attention_cnn --net init_seed=$S \
-      --seed 64$S --phases 1015808:40:40 --closing-episodes 0 --cpu-cores $S --out /work/runs/s8/s8_s$S \
+      --seed 64$S --num-seeds 1 --phases 1015808:40:40 --closing-episodes 0 --cpu-cores $S --out /work/runs/s8/s8_s$S \
       > /work/runs/s8/train-s$S.log 2>&1 &
   done
   wait
