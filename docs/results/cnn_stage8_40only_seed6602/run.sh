@@ -29,8 +29,10 @@ if [ "$MODE" = train ]; then
   wait
   exit
 fi
-P=attention_cnn,/work/runs/s8/s8_s0,/work/runs/s8/s8_s1
-POWER=${POWER:-6}
+# Beside them (added 21:15, before the evaluation; not part of the rule): the synthetic-trained `attention` at the same
+# operating point, to check the bar that attention_cnn has the most right labels of every method at 10-40.
+P=attention_cnn,/work/runs/s8/s8_s0,/work/runs/s8/s8_s1,attention
+POWER=${POWER:-9}  # the default after the seed-6601 rule
 for D in constant_velocity social_forces; do
   C=$([ $D = constant_velocity ] && echo 0 || echo 1)
   taskset -c $C python -m jaxclass.evaluate --policy $P --env fusion_info_power=$POWER --targets 5,10,20,40 \
