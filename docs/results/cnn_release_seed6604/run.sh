@@ -5,6 +5,8 @@
 # under both dynamics, and at least 80% of 40 constant-velocity targets right at 75 s.
 # Set: seed 6604 (never used), 120 episodes per cell, 5/10/20/40 targets, both dynamics, content-keyed, mean of the 2
 # seeds. Run at low priority beside the clean-clone CI.
+# NOT RUN YET (22:53): started beside the CI, stopped after its first cell to let the CI finish within the session;
+# no result was looked at. The next session runs it as written (about 15 min on the 2 cores).
 cd /work/main && source /work/venv/bin/activate
 mkdir -p /work/runs/rel
 for D in constant_velocity social_forces; do
