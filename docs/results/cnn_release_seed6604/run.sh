@@ -7,6 +7,7 @@
 # seeds. Run at low priority beside the clean-clone CI.
 # NOT RUN YET (22:53): started beside the CI, stopped after its first cell to let the CI finish within the session;
 # no result was looked at. The next session runs it as written (about 15 min on the 2 cores).
+# Ran as written 2026-12-22 00:24-00:33 UTC (AMD EPYC, 2 cores, alone); results beside this file.
 cd /work/main && source /work/venv/bin/activate
 mkdir -p /work/runs/rel
 for D in constant_velocity social_forces; do
