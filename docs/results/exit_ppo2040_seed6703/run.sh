@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28, written 2026-12-22 01:12 UTC, after the seed-6701 set and before this one runs.
+# Issue 28, written 2026-12-22 01:02 UTC, after the seed-6701 set and before this one runs.
 # On seed 6701 the 20-40 PPO stage (docs/results/exit_ppo2040_seed6701/run.sh) met terms (a)-(c) of its rule
 # (+1.6 / +1.1 at 20 / 40 cv, +0.7 / +2.3 sf, within 0.4 of attention at 5 / 10) and FAILED (d): seed 0 classified
 # 99.25% of 400 one-target social-force episodes (3 missed; attention_exit 2 of its 2 x 400). So it is not shipped on
