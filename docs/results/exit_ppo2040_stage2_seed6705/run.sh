@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28, written 2026-12-22 01:15 UTC, before the runs start. Stage 1 (attention_exit + 1M PPO steps on 20-40
+# Issue 28, written 2026-12-22 01:10 UTC, before the runs start. Stage 1 (attention_exit + 1M PPO steps on 20-40
 # targets, docs/results/exit_ppo2040_seed6701/) gained a little on both sets but failed both rules: seed 6701 on one
 # seed's lone social-force targets (99.25%), seed 6703 on the 40-target gain (+0.66; pooled +0.88, rule +1). Its
 # training curve was still rising (classified fraction 0.730 -> 0.769 and 0.735 -> 0.757, first vs last updates).
