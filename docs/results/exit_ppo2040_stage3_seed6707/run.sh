@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28, written 2026-12-22 01:39 UTC, before the runs start. Stage 2 (docs/results/exit_ppo2040_stage2_seed6705/)
+# Issue 28, written 2026-12-22 01:37 UTC, before the runs start. Stage 2 (docs/results/exit_ppo2040_stage2_seed6705/)
 # met (a)-(c) but failed (d): seed 0 missed 6 of 800 lone constant-velocity targets (attention_exit 9 of 1,600).
 # Stage 3: a short last stage that also meets lone targets: 196,608 PPO steps (48 updates) on 1-40 targets from each
 # stage-2 seed (committed weights), lr 1e-4 -> 0 linear, new training seeds 97S:
