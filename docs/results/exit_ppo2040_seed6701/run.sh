@@ -15,6 +15,8 @@
 # constant-velocity targets, (b) not more than 0.5 below it at 20 and 40 social-force targets, (c) within 1.5 points
 # of attention at 5 and 10 under both, (d) each seed >= 99.5% of 400 one-target episodes under both dynamics.
 # Issue 28's bar (80 / 50 at 20 / 40 cv) is judged on the same figures whatever the rule says.
+# (attention_exit here is the weights shipped before 2026-12-22 02:00, kept in
+# docs/results/exit_ppo2040_stage3_seed6707/previous_attention_exit/; this line's stages replaced them.)
 cd /work/main && source /work/venv/bin/activate
 RUN=/work/runs/exit_ppo2040
 mkdir -p $RUN
