@@ -175,3 +175,67 @@ def test_cli_unknown_teacher_exits_2():
     p = subprocess.run([sys.executable, "-m", "jaxclass.train", "--teacher", "nobody", "--distill-steps", "100"],
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy" in p.stderr
+
+
+def test_label_weights_have_mean_one_and_a_cap():
+    """`label_weight="search_gain"`: raw gains -> weights of mean 1 over the minibatch, capped, hand-worked."""
+    from jaxclass.ppo.config import GAIN_WEIGHT_CAP
+    from jaxclass.ppo.distill import label_weights
+
+    np.testing.assert_allclose(np.asarray(label_weights(jnp.array([0.0, 1.0, 3.0]))), [0.0, 0.75, 2.25], rtol=1e-6)
+    big = np.asarray(label_weights(jnp.array([100.0] + [0.0] * 19)))  # one state with all the gain: 20 -> the cap
+    assert big[0] == GAIN_WEIGHT_CAP and np.all(big[1:] == 0.0)
+    assert np.all(np.asarray(label_weights(jnp.zeros(4))) == 0.0)  # nothing found: nothing to imitate
+    # a non-finite or negative gain counts as none, and never turns the loss into NaN
+    np.testing.assert_allclose(np.asarray(label_weights(jnp.array([jnp.nan, -1.0, 2.0, jnp.inf]))),
+                               [0.0, 0.0, 4.0, 0.0])  # raw [0, 0, 2, 0], mean 0.5
+
+
+def _alternating_teacher():
+    """A teacher that labels TARGET on even steps of its episode with weight 1 and -TARGET on odd steps with
+    weight 0: a uniform loss learns their mean (about 0), a weighted one learns TARGET."""
+    init = lambda obs, state, params: (jnp.int32(0), jnp.float32(0.0))
+
+    def act(key, obs, state, params, c):
+        even = c[0] % 2 == 0
+        return jnp.where(even, 1.0, -1.0) * TARGET, (c[0] + 1, jnp.where(even, 1.0, 0.0))
+
+    return init, act
+
+
+@pytest.mark.parametrize("weighted", [False, True])
+def test_weighted_labels_teach_only_where_they_weigh(weighted):
+    config = PPOConfig(phases=(Phase(10**5, 1, 3),), num_envs=16, rollout_steps=16, minibatch_size=64, num_epochs=2,
+                       updates_per_chunk=12)
+    distill = DistillConfig(teacher="search", steps=12 * 256, learning_rate=1e-2,
+                            label_weight="search_gain" if weighted else "uniform")
+    env = EnvParams(min_targets=1, max_targets=3, max_steps=50, min_area_px=1e12)
+    net_init, apply = nets.make("deepsets")
+    t_init, t_act = _alternating_teacher()
+    d = make_distiller(config, distill, env, reset, step_batch, apply, net_init, env.obs_dim, t_init, t_act,
+                       teacher_weight=(lambda c: c[1]) if weighted else None)
+    ds, metrics = jax.jit(d.update_chunk)(jax.jit(d.init)(jax.random.PRNGKey(0)))
+    obs, _ = reset_batch(jax.random.split(jax.random.PRNGKey(5), 32), env)
+    mean = np.asarray(jax.vmap(apply, in_axes=(None, 0, 0))(ds.params, obs.features, obs.mask)[0])
+    want = np.asarray(TARGET) if weighted else np.zeros(3)
+    np.testing.assert_allclose(mean, np.broadcast_to(want, mean.shape), atol=0.15)
+    if weighted:  # the mean raw weight of the visited steps: half of them weigh 1
+        np.testing.assert_allclose(np.asarray(metrics["teacher_gain"]), 0.5, atol=0.02)
+    assert np.all(np.isfinite(np.asarray(metrics["loss"])))
+
+
+def test_label_weight_is_checked_before_anything_compiles():
+    with pytest.raises(ValueError, match="DistillConfig.label_weight must be 'uniform' or 'search_gain'"):
+        DistillConfig(teacher="search", steps=10, label_weight="gain")
+    with pytest.raises(ValueError, match="label_weight='search_gain' weighs the 'search' teacher's labels"):
+        DistillConfig(teacher="handcrafted", steps=10, label_weight="search_gain")
+    config = PPOConfig(phases=(Phase(100, 1, 2),), num_envs=4, rollout_steps=4, minibatch_size=16)
+    net_init, apply = nets.make("deepsets")
+    env = EnvParams()
+    with pytest.raises(ValueError, match="needs teacher_weight"):
+        make_distiller(config, DistillConfig(teacher="search", steps=10, label_weight="search_gain"), env, reset,
+                       step_batch, apply, net_init, env.obs_dim, *constant_teacher())
+    ap = train.make_parser()
+    args = ap.parse_args(["--teacher", "search", "--distill-steps", "4096", "--label-weight", "search_gain"])
+    cfg = train.config_from_args(args, ap)
+    assert cfg.distill.label_weight == "search_gain" and type(cfg).from_dict(cfg.to_dict()) == cfg

@@ -71,11 +71,15 @@ def test_without_noise_it_flies_the_prior():
 def test_the_plan_scores_at_least_the_prior():
     _, state = reset(jax.random.PRNGKey(6), PARAMS)
     key = jax.random.PRNGKey(7)
-    best = jax.jit(SEARCH.plan, static_argnums=2)(key, state, PARAMS, jnp.zeros((3, 3)))
+    best, gain = jax.jit(SEARCH.plan, static_argnums=2)(key, state, PARAMS, jnp.zeros((3, 3)))
     _, k_sim = jax.random.split(key)
     s_best, s_prior = SCORES(k_sim, state, PARAMS, jnp.stack([best, jnp.zeros((3, 3))]))
     assert float(s_best) >= float(s_prior) - 1e-4
     assert float(jnp.max(jnp.abs(best))) > 0.0  # from a fresh start some perturbation beat the prior here
+    # the plan's gain (a DAgger label's weight, DistillConfig.label_weight) is its score over the prior's,
+    # as the two sequences score when simulated again on their own
+    assert float(gain) > 0.0
+    np.testing.assert_allclose(float(gain), float(s_best - s_prior), rtol=1e-4, atol=1e-5)
 
 
 # a prior at `p` on its first action component and at 0 on the others, which the perturbations move; its critic is

@@ -12,7 +12,9 @@ last simulated state (its critic, trained with the same gamma): what the prior w
 after the horizon. The search then flies the best sequence's perturbations on top of the prior until the
 next plan. Sequence 0 is the prior itself and sequence 1 the previous plan's best, shifted by the
 steps flown, so the chosen plan never scores below the prior's on the simulated draws. With
-`temperature` > 0 it flies instead the candidates' score-weighted mean (`Search.combine`).
+`temperature` > 0 it flies instead the candidates' score-weighted mean (`Search.combine`). Each plan's
+`gain`, the best score minus the prior's (>= 0, in units of the reward), is kept in the carry: how much
+the search found at that state, a DAgger label's weight (`DistillConfig.label_weight`, docs/search.md).
 
 Where the perturbation is added (`perturb_space`, a choice the paper does not make; docs/search.md):
 "box" flies clip(clip(mean) + delta): at a bound of the box every perturbation that changes the
@@ -44,9 +46,9 @@ PRIOR = "attention"  # the shipped policy the search samples around by default
 @dataclasses.dataclass(frozen=True, eq=False)
 class Search:
     """Policy with memory: carry = (perturbations of the current plan (perturb_steps, 3), steps
-    flown since it was made). The prior is a network: `apply(net_params, features, mask) ->
-    (mean, log_std, value)` (`jaxclass.nets.make`); it acts with its mean plus the plan's perturbation
-    (`perturb_space`: clipped to the box, or raw for the simulator to clip)."""
+    flown since it was made, the plan's gain: its best score minus the prior's, >= 0). The prior is
+    a network: `apply(net_params, features, mask) -> (mean, log_std, value)` (`jaxclass.nets.make`);
+    it acts with its mean plus the plan's perturbation (`perturb_space`: clipped to the box, or raw for the simulator to clip)."""
 
     apply: object
     net_params: dict
@@ -79,7 +81,7 @@ class Search:
             raise ValueError(f"Search.perturb_steps must be in [1, horizon = {self.horizon}], got {self.perturb_steps}")
 
     def init(self, obs, state, params):
-        return jnp.zeros((self.perturb_steps, 3), jnp.float32), jnp.int32(self.replan)
+        return jnp.zeros((self.perturb_steps, 3), jnp.float32), jnp.int32(self.replan), jnp.float32(0.0)
 
     def _net(self, obs):
         """The prior's raw mean action and its value."""
@@ -119,11 +121,13 @@ class Search:
 
     def plan(self, key, state, params, previous):
         """The best of: no perturbation (the prior), `previous` (the last plan, already shifted)
-        and samples - 2 random sequences; returns it (perturb_steps, 3)."""
+        and samples - 2 random sequences; returns it (perturb_steps, 3) and its gain, the best score
+        minus the prior's (sequence 0's): () >= 0."""
         k_eps, k_sim = jax.random.split(key)
         eps = self.noise * jax.random.normal(k_eps, (self.samples - 2, self.perturb_steps, 3))
         cands = jnp.concatenate([jnp.zeros((1, self.perturb_steps, 3)), previous[None], eps])
-        return self.combine(cands, self.scores(k_sim, state, params, cands))
+        scores = self.scores(k_sim, state, params, cands)
+        return self.combine(cands, scores), jnp.max(scores) - scores[0]
 
     def combine(self, cands, scores):
         """The plan from (S, perturb_steps, 3) candidates and their (S,) scores: the best one where
@@ -137,13 +141,18 @@ class Search:
         return jnp.tensordot(w, cands, axes=1)
 
     def __call__(self, key, obs, state, params, carry):
-        current, flown = carry
+        current, flown, gain = carry
         need = flown >= self.replan
         shifted = jnp.concatenate([current[self.replan:], jnp.zeros((self.replan, 3))])
-        current, flown = jax.lax.cond(need, lambda: (self.plan(key, state, params, shifted), jnp.int32(0)),
-                                      lambda: (current, flown))
+        current, gain, flown = jax.lax.cond(need, lambda: (*self.plan(key, state, params, shifted), jnp.int32(0)),
+                                            lambda: (current, gain, flown))
         action = self._act(obs, current[flown])
-        return action, (current, flown + 1)
+        return action, (current, flown + 1, gain)
+
+    @staticmethod
+    def gain(carry) -> jax.Array:
+        """The gain of the plan the last action came from (the carry `__call__` returned)."""
+        return carry[2]
 
 
 SET_NETWORKS = ("attention", "deepsets")

@@ -107,6 +107,10 @@ class PPOConfig:
         return settings.from_dict(cls, d)
 
 
+GAIN_WEIGHT_CAP = 10.0
+"""Largest weight of one label under `label_weight="search_gain"` (the weights' minibatch mean is 1): no
+handful of states may carry a whole minibatch."""
+
 
 @dataclasses.dataclass(frozen=True)
 class DistillConfig:
@@ -123,9 +127,19 @@ class DistillConfig:
     # the "search" teacher's prior: "shipped" (the shipped attention policy, fixed) or "student" (the
     # network being distilled, as it is at each update: expert iteration proper, docs/search.md)
     teacher_prior: str = "shipped"
+    # each label's weight in the imitation loss: "uniform" (every visited step alike) or "search_gain" (the
+    # "search" teacher's gain at that step, its best plan's score minus its prior's, normalised to mean 1 over
+    # the minibatch and capped at GAIN_WEIGHT_CAP: the steps where the search found most teach most; docs/search.md)
+    label_weight: str = "uniform"
 
     def __post_init__(self):
         check_int(self, "steps", 0, 10**13)
+        if self.label_weight not in ("uniform", "search_gain"):
+            raise ValueError(f"DistillConfig.label_weight must be 'uniform' or 'search_gain' (--label-weight), "
+                             f"got {self.label_weight!r}")
+        if self.label_weight == "search_gain" and self.teacher != "search":
+            raise ValueError(f"DistillConfig.label_weight='search_gain' weighs the 'search' teacher's labels by its "
+                             f"gain; the teacher is {self.teacher!r}")
         if self.teacher_prior not in ("shipped", "student"):
             raise ValueError(f"DistillConfig.teacher_prior must be 'shipped' or 'student' (--teacher-prior), "
                              f"got {self.teacher_prior!r}")

@@ -13,7 +13,11 @@ each step applies the teacher's action with probability beta (1 at the start, fa
 Gaussian sample otherwise. Every visited observation is labelled with the teacher's action. Then
 epochs x minibatches of the loss
     |mean - a_teacher|^2  +  NLL(a_teacher | stop_grad(mean), std)  +  vf_coef * (V - V_target)^2,
-where V_target are TD(lambda) returns of the visited steps (GAE, as in PPO). The NLL term teaches
+where V_target are TD(lambda) returns of the visited steps (GAE, as in PPO). With
+`DistillConfig.label_weight="search_gain"` the first term is weighted per step by the search teacher's
+gain there (its best plan's score minus its prior's; `teacher_weight`), normalised to mean 1 over the
+minibatch and capped at `GAIN_WEIGHT_CAP`: the states where the search found most teach most, and those
+where its choice was only the luckiest of near-equal draws little. The NLL term teaches
 the std the size of the imitation error, so PPO starts exploring on the scale of what is left to
 learn; the value term gives PPO a critic that is already warm.
 """
@@ -29,7 +33,7 @@ import jax.numpy as jnp
 
 from jaxclass.ppo import distribution as dist
 from jaxclass.ppo.batch_apply import batch_apply
-from jaxclass.ppo.config import DistillConfig, PPOConfig
+from jaxclass.ppo.config import GAIN_WEIGHT_CAP, DistillConfig, PPOConfig
 from jaxclass.ppo.collect import collect, episode_means, flatten
 from jaxclass.ppo.optimizer import make_distill_optimizer, minibatch_epochs
 from jaxclass.ppo.sharding import local_key, pmean
@@ -58,9 +62,19 @@ class Distiller:
     update_chunk: Callable
 
 
+def label_weights(weight: jax.Array) -> jax.Array:
+    """(B,) non-negative raw weights -> weights of mean 1, each at most `GAIN_WEIGHT_CAP` (all zero
+    where every raw weight is: nothing to learn from that minibatch); non-finite raw weights count as 0."""
+    w = jnp.where(jnp.isfinite(weight), jnp.maximum(weight, 0.0), 0.0)
+    total = jnp.mean(w)
+    return jnp.minimum(jnp.where(total > 0.0, w / jnp.where(total > 0.0, total, 1.0), 0.0), GAIN_WEIGHT_CAP)
+
+
 def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
+    """The loss of the module docstring; `batch["weight"]` (optional, (B,)) weighs the imitation term."""
     mean, log_std, value = batch_apply(apply)(params, batch["features"], batch["mask"])
-    bc = jnp.mean(jnp.sum(jnp.square(mean - batch["label"]), axis=-1))
+    sq = jnp.sum(jnp.square(mean - batch["label"]), axis=-1)
+    bc = jnp.mean(sq * label_weights(batch["weight"])) if "weight" in batch else jnp.mean(sq)
     nll = -jnp.mean(dist.log_prob(batch["label"], jax.lax.stop_gradient(mean), log_std))
     vf = jnp.mean(jnp.minimum(jnp.square(value - batch["target"]), vf_clip))
     total = bc + nll + vf_coef * vf
@@ -70,12 +84,17 @@ def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
 def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset: Callable, step_batch: Callable, apply: Callable,
                    net_init: Callable, obs_dim: int, teacher_init: Callable, teacher_act: Callable,
                    axis_name: str | None = None, num_shards: int = 1,
-                   teacher_for: Callable | None = None) -> Distiller:
+                   teacher_for: Callable | None = None, teacher_weight: Callable | None = None) -> Distiller:
     """`config`: the learner's batch shape, value loss and gradient clip; `distill`: the stage's
     length and learning rate. `axis_name`, `num_shards`: data parallel, as in `make_trainer`.
     `teacher_for(student_params) -> (teacher_init, teacher_act)`: a teacher built around the student
     as it is at each update (a search with the student as its prior: expert iteration); when given,
-    it replaces `teacher_init` / `teacher_act` (still used for the first episode's carry)."""
+    it replaces `teacher_init` / `teacher_act` (still used for the first episode's carry).
+    `teacher_weight(carry) -> weight`: a label's raw weight from the teacher's carry after it labelled
+    (per episode; `Search.gain`), used where `distill.label_weight` is not "uniform"."""
+    if (distill.label_weight != "uniform") != (teacher_weight is not None):
+        raise ValueError(f"make_distiller: DistillConfig.label_weight={distill.label_weight!r} needs teacher_weight "
+                         f"given exactly when it is not 'uniform'")
     if distill.steps <= 0:
         raise ValueError("make_distiller needs DistillConfig.steps > 0")
     check_shards(config, num_shards)
@@ -109,7 +128,10 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
             label, t_carry = v_teacher_act(jax.random.split(k_t, n), obs, env_state, env_params, t_carry)
             use_teacher = jax.random.uniform(k_mix, (n,)) < beta
             action = jnp.where(use_teacher[:, None], label, dist.sample(k_s, mean, log_std))
-            return action, dict(label=label, teacher=use_teacher.astype(jnp.float32)), t_carry
+            extras = dict(label=label, teacher=use_teacher.astype(jnp.float32))
+            if teacher_weight is not None:
+                extras["weight"] = jax.vmap(teacher_weight)(t_carry).astype(jnp.float32)
+            return action, extras, t_carry
 
         def reset_carry(obs, env_state, done, t_carry):  # a new episode: the teacher's memory starts again
             fresh = v_teacher_init(obs, env_state, env_params)
@@ -123,6 +145,8 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
         flat = lambda x: flatten(x, n, t_len)
         batch = {"features": flat(traj["features"]), "mask": flat(traj["mask"]), "label": flat(traj["label"]),
                  "target": flat(r.targets)}
+        if teacher_weight is not None:
+            batch["weight"] = flat(traj["weight"])
         key, k_epochs = jax.random.split(key)
         loss = lambda p, b: distill_loss(p, apply, b, config.vf_coef, config.vf_clip)
         (params, opt_state), aux = minibatch_epochs(local_key(k_epochs, axis_name), ds.params, ds.opt_state, batch,
@@ -131,6 +155,8 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
         metrics.update(beta=beta, **episode_means(r.episode),
                        **pmean(dict(teacher_share=jnp.mean(traj["teacher"]), reward_mean=jnp.mean(traj["reward"]),
                                     value_mean=jnp.mean(traj["value"])), axis_name))
+        if teacher_weight is not None:  # how much the search found, on average, at the visited steps
+            metrics["teacher_gain"] = pmean(jnp.mean(traj["weight"]), axis_name)
         new = ds.replace(params=params, opt_state=opt_state, env_state=r.env_state, obs=r.obs, teacher_carry=r.carry,
                          key=key, update=ds.update + 1, env_steps=ds.env_steps + config.steps_per_update)
         metrics["env_steps"] = new.env_steps

@@ -76,9 +76,10 @@ def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
     teacher_for = None
     if config.distill.teacher_prior == "student":  # the search around the student as it is at each update
         teacher_for = lambda student: as_stateful(dataclasses.replace(teacher, apply=net.apply, net_params=student))
+    teacher_weight = None if config.distill.label_weight == "uniform" else type(teacher).gain  # "search_gain"
     d = make_distiller(config.ppo, config.distill, env_params, reset, env_step_batch, net, net_init, env_params.obs_dim,
                        teacher_init, teacher_act, axis_name=DATA if num_devices > 1 else None, num_shards=num_devices,
-                       teacher_for=teacher_for)
+                       teacher_for=teacher_for, teacher_weight=teacher_weight)
     f = _over_devices(num_devices, DistillState, {
         "fresh": (over_seeds(lambda k: d.init(k), config.run.num_seeds), (P(),), "state"),
         "chunk": (over_seeds(d.update_chunk, config.run.num_seeds), ("state",), ("state", P()))})
