@@ -48,7 +48,8 @@ class Search:
     """Policy with memory: carry = (perturbations of the current plan (perturb_steps, 3), steps
     flown since it was made, the plan's gain: its best score minus the prior's, >= 0). The prior is
     a network: `apply(net_params, features, mask) -> (mean, log_std, value)` (`jaxclass.nets.make`);
-    it acts with its mean plus the plan's perturbation (`perturb_space`: clipped to the box, or raw for the simulator to clip)."""
+    it acts with its mean plus the plan's perturbation (`perturb_space`: clipped to the box, or raw
+    for the simulator to clip)."""
 
     apply: object
     net_params: dict
