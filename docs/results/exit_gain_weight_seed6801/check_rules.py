@@ -9,7 +9,9 @@ cv, sf = "constant_velocity", "social_forces"
 
 
 def cells(dyn, one=False):
-    m = json.loads((d / f"eval-{'one-' if one else ''}{dyn}" / "results.json").read_text())["methods"]
+    sub = f"{'one-' if one else ''}{dyn}"  # eval-SUB as run.sh writes them, SUB as committed here
+    path = d / f"eval-{sub}" if (d / f"eval-{sub}").exists() else d / sub
+    m = json.loads((path / "results.json").read_text())["methods"]
     return {name: {int(n): c["pct_classified_at_t"] for n, c in m[name][dyn].items()} for name in m}
 
 
