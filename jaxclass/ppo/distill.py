@@ -67,7 +67,7 @@ def label_weights(weight: jax.Array) -> jax.Array:
     where every raw weight is: nothing to learn from that minibatch); non-finite raw weights count as 0."""
     w = jnp.where(jnp.isfinite(weight), jnp.maximum(weight, 0.0), 0.0)
     total = jnp.mean(w)
-    return jnp.minimum(jnp.where(total > 0.0, w / jnp.where(total > 0.0, total, 1.0), 0.0), GAIN_WEIGHT_CAP)
+    return jnp.minimum(w / jnp.where(total > 0.0, total, 1.0), GAIN_WEIGHT_CAP)  # total 0: w is all 0
 
 
 def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
