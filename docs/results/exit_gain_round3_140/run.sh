@@ -34,7 +34,13 @@ evalpart() {  # CORE POLICIES PART
       --dynamics $D --out $RUN/$3-$D > $RUN/$3-$D.log 2>&1
   done
 }
+HERE=docs/results/exit_gain_round3_140
 case "$1" in
+  resume1)  # added 2026-12-22 12:00: round3_s1 ran 20 of its 65 updates this session (28-32 labelled steps/s, beside
+            # other work); its checkpoint is committed in partial/ and resumes exactly; then its stage, as train1
+    [ -f $RUN/round3_s1/checkpoint.npz ] || { mkdir -p $RUN/round3_s1 && cp $HERE/partial/{checkpoint.npz,config.json,metrics.jsonl} $RUN/round3_s1/; }
+    taskset -c 0 python -m jaxclass.train --resume $RUN/round3_s1 --cpu-cores 0 >> $RUN/round3_s1.log 2>&1
+    stage $RUN/round3_s1 989 0 r3_140_s1 ;;
   train1)  # core 0: round 3's second seed, then its stage
     taskset -c 0 python -m jaxclass.train --preset distill --network attention --net init_seed=0 --teacher search \
       --teacher-prior student --teacher-setting samples=8 --teacher-setting horizon=12 \
@@ -56,6 +62,7 @@ case "$1" in
         --seed 6811 --dynamics social_forces --out $RUN/part1-social_forces > $RUN/part1-sf.log 2>&1 ) &
     wait
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
-      python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
+      P0=$RUN/part0-$S; [ -d $P0 ] || P0=$HERE/part0-$S  # committed after the first session
+      python -m jaxclass.evaluate --merge $P0,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
