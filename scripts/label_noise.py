@@ -16,7 +16,9 @@ their standardised scores, `Search.combine`, from the same candidates and scores
 - and with gain weights (each repeat weighted by its gain, as `--label-weight search_gain`, or by its square),
   argmax only; the weights are normalised per state, where DAgger normalises them per minibatch (so states where
   the search found more also count more there: not measured here).
-Also the share of searches whose best candidate is one of the two unperturbed ones (delta = 0 at the first step).
+With `--student` (a policy trained from this one, e.g. one DAgger round later): how far its mean moved at the same
+states and how much of that lies along the teacher's signal (`distilled`). Also the share of searches whose best
+candidate is one of the two unperturbed ones (delta = 0 at the first step).
 
     python scripts/label_noise.py --policy attention_exit --targets 20,40 --episodes 32 --repeats 8 --out DIR
 
@@ -39,7 +41,7 @@ import numpy as np
 from jaxclass.policies.networks import load_policy, load_shipped
 from jaxclass.policies.search import around
 from jaxclass.ppo import distribution as dist
-from jaxclass.sim import EnvParams, reset, step_no_reset
+from jaxclass.sim import EnvParams, observe, reset, step_no_reset
 
 
 def build(policy: str, seed_index: int, settings: dict):
@@ -119,6 +121,15 @@ def moments(delta, weight=None):
                 signal_se=se(signal_s), noise_se=se(noise_s[ok]), states=int(keep.sum()))
 
 
+def moments_per_state(d, w):
+    """Each state's unbiased signal term (`moments`), for states with positive total weight and > 1 effective repeat."""
+    wn = w / w.sum(1, keepdims=True)
+    mean = np.einsum("sr,src->sc", wn, d)
+    v1 = np.einsum("sr,src->s", wn, (d - mean[:, None]) ** 2)
+    eff = np.maximum(1.0 - np.sum(wn ** 2, axis=1), 1e-9)
+    return np.sum(mean ** 2, axis=1) - v1 / eff * np.sum(wn ** 2, axis=1)
+
+
 def table(d_arg, d_mppi, gain, temperatures) -> dict:
     """The rows of one target count (module docstring) from the searches' deltas (S, R, 3), (S, R, T, 3) and
     gains (S, R)."""
@@ -132,14 +143,42 @@ def table(d_arg, d_mppi, gain, temperatures) -> dict:
     return row
 
 
+def distilled(delta, dmu, weight=None) -> dict:
+    """How much of the teacher's signal a student learned: `dmu` (S, 3) the student's mean minus its start's at the
+    states, `delta` (S, R, 3) the start's labels there. beta = E<dmu, m> / E||m||^2 (m the true E[delta | state];
+    <dmu, mean_r delta> and the signal estimate are both unbiased for it); `explained` = beta^2 ||m||^2 / E||dmu||^2,
+    the share of the student's shift along the teacher's signal."""
+    d = np.asarray(delta, np.float64)
+    w = np.ones(d.shape[:2]) if weight is None else np.asarray(weight, np.float64)
+    keep = w.sum(1) > 0
+    m = moments(d, w)
+    wn = w[keep] / w[keep].sum(1, keepdims=True)
+    dot_s = np.einsum("sc,sc->s", np.asarray(dmu, np.float64)[keep], np.einsum("sr,src->sc", wn, d[keep]))
+    dot = float(np.mean(dot_s))
+    shift = float(np.mean(np.sum(np.asarray(dmu, np.float64) ** 2, axis=1)))
+    beta = dot / m["signal"] if m["signal"] > 0 else float("nan")
+    # s.e. of the ratio of two means over states (delta method), the signal's own error included
+    sig_s = moments_per_state(d[keep], w[keep])
+    beta_se = float(np.std(dot_s - beta * sig_s, ddof=1) / np.sqrt(len(dot_s)) / m["signal"]) if m["signal"] > 0 else float("nan")
+    return dict(shift=shift, beta=beta, beta_se=beta_se, explained=beta * dot / shift if shift > 0 else float("nan"))
+
+
 def show(n: int, row: dict, states: int, repeats: int) -> None:
     print(f"{n} targets: {states} live states x {repeats} searches, {row.get('seconds', '?')} s; "
           f"unperturbed best {100 * row['share unperturbed']:.1f}%, mean gain {row['mean gain']:.3f}")
     print(f"  {'label':24s} {'total':>8s} {'noise':>8s} {'signal':>8s} {'+- s.e.':>8s} {'snr':>8s}")
     for k, m in row.items():
-        if isinstance(m, dict):
+        if isinstance(m, dict) and "total" in m:
             print(f"  {k:24s} {m['total']:8.4f} {m['noise']:8.4f} {m['signal']:8.4f} {m['signal_se']:8.4f} "
                   f"{m['snr']:8.4f}")
+    for k, m in row.get("student", {}).items():
+        print(f"  student vs {k:13s} shift E||dmu||^2 {m['shift']:.4f}, beta {m['beta']:.3f} +- {m['beta_se']:.3f}, "
+              f"explained {m['explained']:.3f}")
+
+
+def student_rows(d_arg, gain, dmu) -> dict:
+    g = np.maximum(np.asarray(gain, np.float64), 0.0)
+    return {"argmax": distilled(d_arg, dmu), "gain-weighted": distilled(d_arg, dmu, g)}
 
 
 def reanalyse(folder: Path) -> None:
@@ -148,6 +187,8 @@ def reanalyse(folder: Path) -> None:
     for n, old in result["counts"].items():
         z = np.load(folder / f"labels_{n}.npz")
         row = table(z["argmax"], z["mppi"], z["gain"], z["temperatures"])
+        if "dmu" in z:
+            row["student"] = student_rows(z["argmax"], z["gain"], z["dmu"])
         row["seconds"] = old.get("seconds")
         result["counts"][n] = row
         show(int(n), row, z["argmax"].shape[0], z["argmax"].shape[1])
@@ -158,6 +199,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--policy", default="attention_exit", help="a shipped name or a run folder")
     ap.add_argument("--seed-index", type=int, default=0, help="which training seed of the policy")
+    ap.add_argument("--student-seed-index", type=int, default=0, help="which training seed of --student")
     ap.add_argument("--targets", default="20,40")
     ap.add_argument("--dynamics", default="constant_velocity")
     ap.add_argument("--episodes", type=int, default=32)
@@ -169,6 +211,8 @@ def main(argv=None):
     ap.add_argument("--horizon", type=int, default=12, help="its simulated steps per sequence (DAgger's teacher: 12)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, required=True)
+    ap.add_argument("--student", help="a run folder or shipped name trained from --policy's seed: how much of the "
+                                      "teacher's signal at these states its mean moved along (`distilled`)")
     ap.add_argument("--reanalyse", action="store_true", help="only redo the table from --out's saved labels")
     a = ap.parse_args(argv)
     if a.reanalyse:
@@ -178,8 +222,10 @@ def main(argv=None):
     temps = [float(t) for t in a.temperatures.split(",") if t]
     settings = dict(samples=a.samples, horizon=a.horizon, perturb_space="raw")  # DAgger's teacher: 8 x 12
     trained, search = build(a.policy, a.seed_index, settings)
+    if a.student:
+        student_params = build(a.student, a.student_seed_index, settings)[1].net_params
     base = trained.env if trained.env is not None else EnvParams()
-    result = dict(policy=a.policy, seed_index=a.seed_index, search=settings, dynamics=a.dynamics,
+    result = dict(policy=a.policy, seed_index=a.seed_index, student=a.student, search=settings, dynamics=a.dynamics,
                   episodes=a.episodes, every=a.every, snapshots=a.snapshots, repeats=a.repeats, seed=a.seed,
                   machine=dict(cpu=platform.processor() or platform.machine(), platform=platform.platform(),
                                jax=jax.__version__), counts={})
@@ -198,11 +244,17 @@ def main(argv=None):
         per = jax.vmap(jax.vmap(lambda k, s: labels(k, search, s, env, temps), in_axes=(0, None)))
         d_arg, d_mppi, gain, _ = jax.jit(per)(keys, flat)
         row = table(d_arg, d_mppi, gain, temps)
+        extra = {}
+        if a.student:
+            obs = jax.vmap(observe, in_axes=(0, None))(flat, env)
+            mu = lambda p: jax.vmap(lambda f, k: search.apply(p, f, k)[0])(obs.features, obs.mask)
+            extra["dmu"] = np.asarray(mu(student_params) - mu(search.net_params))
+            row["student"] = student_rows(d_arg, gain, extra["dmu"])
         row["seconds"] = round(time.perf_counter() - t0, 1)
         result["counts"][str(n)] = row
         a.out.mkdir(parents=True, exist_ok=True)
         np.savez_compressed(a.out / f"labels_{n}.npz", argmax=np.asarray(d_arg), mppi=np.asarray(d_mppi),
-                            gain=np.asarray(gain), temperatures=np.asarray(temps))
+                            gain=np.asarray(gain), temperatures=np.asarray(temps), **extra)
         show(n, row, len(idx), a.repeats)
     a.out.mkdir(parents=True, exist_ok=True)
     (a.out / "label_noise.json").write_text(json.dumps(result, indent=1))

@@ -53,3 +53,17 @@ def test_labels_are_the_plans_first_step():
         np.testing.assert_allclose(np.asarray(delta), np.asarray(plan[0]), atol=1e-6)
         assert float(g) == pytest.approx(float(gain), abs=1e-5) and float(g) >= 0.0
         assert mppi.shape == (1, 3) and bool(unperturbed) == bool(np.all(np.asarray(plan) == 0.0))
+
+
+def test_distilled_recovers_the_share_learned():
+    """A student that moved 0.4 of the way along the true signal, plus an orthogonal-in-law random shift: beta ~ 0.4,
+    `explained` the signal part's share of its squared shift."""
+    rng = np.random.default_rng(3)
+    mu = rng.normal(0.0, 0.1, (6000, 3))
+    d = mu[:, None] + rng.normal(0.0, 0.3, (6000, 8, 3))
+    other = rng.normal(0.0, 0.04, (6000, 3))
+    out = label_noise.distilled(d, 0.4 * mu + other)
+    assert out["beta"] == pytest.approx(0.4, abs=0.06)
+    share = (0.16 * 0.03) / (0.16 * 0.03 + 3 * 0.04 ** 2)
+    assert out["explained"] == pytest.approx(share, abs=0.08)
+    assert label_noise.distilled(d, other)["beta"] == pytest.approx(0.0, abs=0.06)
