@@ -16,3 +16,7 @@ R=docs/results/exit_gain_weight_seed6801
 python scripts/label_noise.py --policy $R/start_s0 --student $R/trained_uniform_s0 $A --out start_to_uniform
 python scripts/label_noise.py --policy $R/start_s0 --student $R/trained_gain_s0 $A --out start_to_gain
 # and, from the repository root: clip_check.py, shift_correlation.py (their outputs in the .txt beside them)
+# the twins again on 4x the states (a fresh draw, seed 1; 20 targets)
+C="--targets 20 --episodes 256 --snapshots 6 --every 40 --repeats 8 --seed 1"
+python scripts/label_noise.py --policy $R/start_s0 --student $R/trained_uniform_s0 $C --out start_to_uniform_256ep
+python scripts/label_noise.py --policy $R/start_s0 --student $R/trained_gain_s0 $C --out start_to_gain_256ep
