@@ -20,3 +20,6 @@ python scripts/label_noise.py --policy $R/start_s0 --student $R/trained_gain_s0 
 C="--targets 20 --episodes 256 --snapshots 6 --every 40 --repeats 8 --seed 1"
 python scripts/label_noise.py --policy $R/start_s0 --student $R/trained_uniform_s0 $C --out start_to_uniform_256ep
 python scripts/label_noise.py --policy $R/start_s0 --student $R/trained_gain_s0 $C --out start_to_gain_256ep
+# round 2 under social-force targets
+python scripts/label_noise.py --policy attention_exit --student docs/results/exit_gain_round2/trained_round2 \
+  --dynamics social_forces $A --out exit_to_round2_sf
