@@ -80,6 +80,14 @@ def snapshots(key, search, env: EnvParams, episodes: int, every: int, count: int
     return states, ~done  # (episodes, count, ...)
 
 
+def live_states(key, search, env: EnvParams, episodes: int, every: int, count: int):
+    """`snapshots` flattened to one batch of the states whose episode was still running."""
+    states, live = snapshots(key, search, env, episodes, every, count)
+    flat = jax.tree_util.tree_map(lambda x: x.reshape((x.shape[0] * x.shape[1],) + x.shape[2:]), states)
+    idx = np.nonzero(np.asarray(live).reshape(-1))[0]
+    return jax.tree_util.tree_map(lambda x: x[idx], flat)
+
+
 def labels(key, search, state, env: EnvParams, temperatures):
     """One search at `state` as `Search.plan` makes it: the first-step delta of the argmax plan, of each
     temperature's weighted plan, and the argmax plan's gain."""
@@ -235,12 +243,9 @@ def main(argv=None):
         t0 = time.perf_counter()
         env = base.replace(min_targets=n, max_targets=n, dynamics=a.dynamics)
         key = jax.random.fold_in(jax.random.PRNGKey(a.seed), n)
-        states, live = snapshots(key, search, env, a.episodes, a.every, a.snapshots)
-        flat = jax.tree_util.tree_map(lambda x: x.reshape((x.shape[0] * x.shape[1],) + x.shape[2:]), states)
-        live = np.asarray(live).reshape(-1)
-        idx = np.nonzero(live)[0]
-        flat = jax.tree_util.tree_map(lambda x: x[idx], flat)
-        keys = jax.random.split(jax.random.fold_in(key, 1), (len(idx), a.repeats))
+        flat = live_states(key, search, env, a.episodes, a.every, a.snapshots)
+        num_live = jax.tree_util.tree_leaves(flat)[0].shape[0]
+        keys = jax.random.split(jax.random.fold_in(key, 1), (num_live, a.repeats))
         per = jax.vmap(jax.vmap(lambda k, s: labels(k, search, s, env, temps), in_axes=(0, None)))
         d_arg, d_mppi, gain, _ = jax.jit(per)(keys, flat)
         row = table(d_arg, d_mppi, gain, temps)
@@ -255,7 +260,7 @@ def main(argv=None):
         a.out.mkdir(parents=True, exist_ok=True)
         np.savez_compressed(a.out / f"labels_{n}.npz", argmax=np.asarray(d_arg), mppi=np.asarray(d_mppi),
                             gain=np.asarray(gain), temperatures=np.asarray(temps), **extra)
-        show(n, row, len(idx), a.repeats)
+        show(n, row, num_live, a.repeats)
     a.out.mkdir(parents=True, exist_ok=True)
     (a.out / "label_noise.json").write_text(json.dumps(result, indent=1))
     print(f"wrote {a.out / 'label_noise.json'}")

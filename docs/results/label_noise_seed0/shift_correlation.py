@@ -20,10 +20,7 @@ base = trained.env if trained.env is not None else EnvParams()
 for n in (20, 40):
     env = base.replace(min_targets=n, max_targets=n, dynamics="constant_velocity")
     key = jax.random.fold_in(jax.random.PRNGKey(0), n)
-    states, live = L.snapshots(key, search, env, 64, 40, 6)
-    flat = jax.tree_util.tree_map(lambda x: x.reshape((x.shape[0] * x.shape[1],) + x.shape[2:]), states)
-    idx = np.nonzero(np.asarray(live).reshape(-1))[0]
-    flat = jax.tree_util.tree_map(lambda x: x[idx], flat)
+    flat = L.live_states(key, search, env, 64, 40, 6)
     obs = jax.vmap(observe, in_axes=(0, None))(flat, env)
     mu = lambda p: np.asarray(jax.vmap(lambda f, k: search.apply(p, f, k)[0])(obs.features, obs.mask), np.float64)
     m0 = mu(search.net_params)
