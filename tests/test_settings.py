@@ -95,7 +95,8 @@ def test_train_config_is_one_tree_of_settings_round_trip():
     assert list(d) == ["ppo", "env", "network", "distill", "run"]
     assert d["env"]["dynamics"] == "goal_walkers" and d["network"]["config"]["num_heads"] == 2
     assert d["distill"] == {"teacher": "single_target", "steps": 3_000_000, "learning_rate": 1e-3, "teacher_settings": [],
-                            "teacher_prior": "shipped", "label_weight": "uniform"}
+                            "teacher_prior": "shipped", "label_weight": "uniform",
+                            "weight_average": 0.0}
     assert "network" not in d["ppo"] and "seed" not in d["ppo"] and "teacher" not in d["ppo"]  # the learner only
     back = TrainConfig.from_dict(d)
     assert back == config and hash(back) == hash(config)
@@ -198,7 +199,8 @@ def test_files_of_todays_format_still_load():
     tree = json.loads(json.dumps(config.to_dict()))
     flat = {name: tree[branch][field] for name, (branch, field) in FLAT_NAMES.items()}
     # fields added since keep their defaults
-    assert dict(flat, env=tree["env"]) == dict(raw, teacher_setting=[], teacher_prior="shipped", label_weight="uniform")
+    assert dict(flat, env=tree["env"]) == dict(raw, teacher_setting=[], teacher_prior="shipped", label_weight="uniform",
+                                         weight_average=0.0)
     assert TrainConfig.from_dict(tree) == config
     trained = load_policy(data / "policy_2026-12-17.npz")
     assert trained.network == "deepsets" and trained.env.fusion_info_power == 4.0

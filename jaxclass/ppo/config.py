@@ -131,9 +131,14 @@ class DistillConfig:
     # "search" teacher's gain at that step, its best plan's score minus its prior's, normalised to mean 1 over
     # the minibatch and capped at GAIN_WEIGHT_CAP: the steps where the search found most teach most; docs/search.md)
     label_weight: str = "uniform"
+    # Polyak (exponential moving) average of the student's parameters over the stage, this decay per update:
+    # 0 (off) or in (0, 1). On, the averaged parameters are what the PPO phases start from (and ship); the
+    # live student still flies and learns as without it (docs/search.md, "Averaging the student's weights")
+    weight_average: float = 0.0
 
     def __post_init__(self):
         check_int(self, "steps", 0, 10**13)
+        check_float(self, "weight_average", 0.0, 1.0, open_hi=True)  # 0: off
         if self.label_weight not in ("uniform", "search_gain"):
             raise ValueError(f"DistillConfig.label_weight must be 'uniform' or 'search_gain' (--label-weight), "
                              f"got {self.label_weight!r}")

@@ -20,6 +20,13 @@ minibatch and capped at `GAIN_WEIGHT_CAP`: the states where the search found mos
 where its choice was only the luckiest of near-equal draws little. The NLL term teaches
 the std the size of the imitation error, so PPO starts exploring on the scale of what is left to
 learn; the value term gives PPO a critic that is already warm.
+
+With `DistillConfig.weight_average` = d > 0 the state also carries a Polyak average of the student's
+parameters, avg <- d avg + (1 - d) params after every update (starting at the stage's initial
+parameters): a search's label is mostly noise (docs/search.md, "How much of a DAgger label is
+signal"), so the live student wanders around what the labels agree on, and the average keeps the part
+that persists. It changes nothing the live student does; `distilled_params` gives what the next stage
+starts from.
 """
 
 from __future__ import annotations
@@ -52,6 +59,23 @@ class DistillState:
     env_steps: chex.Array  # () int32 environment steps of this stage
 
 
+@chex.dataclass
+class AveragedDistillState(DistillState):
+    """A `DistillState` with the Polyak average of the student's parameters (`DistillConfig.weight_average`
+    > 0; a separate class so that checkpoints of runs without it keep their structure)."""
+    avg_params: chex.ArrayTree
+
+
+def distilled_params(ds: DistillState) -> chex.ArrayTree:
+    """The parameters a distillation hands on: the Polyak average where it keeps one, else the student's."""
+    return ds.avg_params if isinstance(ds, AveragedDistillState) else ds.params
+
+
+def polyak(avg: chex.ArrayTree, params: chex.ArrayTree, decay: float) -> chex.ArrayTree:
+    """decay * avg + (1 - decay) * params, leaf by leaf (in each leaf's dtype)."""
+    return jax.tree_util.tree_map(lambda a, p: (decay * a + (1.0 - decay) * p).astype(a.dtype), avg, params)
+
+
 @dataclasses.dataclass(frozen=True)
 class Distiller:
     """`init(key, params=None) -> DistillState`, `update(state) -> (state, metrics)`,
@@ -79,6 +103,22 @@ def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
     vf = jnp.mean(jnp.minimum(jnp.square(value - batch["target"]), vf_clip))
     total = bc + nll + vf_coef * vf
     return total, {"loss": total, "bc_loss": bc, "nll": nll, "vf_loss": vf}
+
+
+def _start_state(decay: float, fields: dict) -> DistillState:
+    """The stage's first state; with an average (decay > 0), it starts at the initial parameters."""
+    return AveragedDistillState(avg_params=fields["params"], **fields) if decay > 0.0 else DistillState(**fields)
+
+
+def _averaged(new: DistillState, old: DistillState, decay: float, metrics: dict) -> DistillState:
+    """`new` with `old`'s average (if it keeps one) moved towards `new`'s (live, untouched) parameters;
+    `metrics["average_gap"]`: how far the student is from the average, the global L2 norm of the difference."""
+    if not isinstance(old, AveragedDistillState):
+        return new
+    new = new.replace(avg_params=polyak(old.avg_params, new.params, decay))
+    metrics["average_gap"] = jnp.sqrt(sum(jnp.sum(jnp.square(a - p)) for a, p in zip(
+        jax.tree_util.tree_leaves(new.avg_params), jax.tree_util.tree_leaves(new.params))))
+    return new
 
 
 def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset: Callable, step_batch: Callable, apply: Callable,
@@ -111,9 +151,10 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
             params = net_init(k_net, obs_dim)
         obs, env_state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(local_key(k_env, axis_name), n),
                                                             env_params)
-        return DistillState(params=params, opt_state=optimizer.init(params), env_state=env_state, obs=obs,
-                            teacher_carry=v_teacher_init0(obs, env_state, env_params), key=k_run,
-                            update=jnp.int32(0), env_steps=jnp.int32(0))
+        fields = dict(params=params, opt_state=optimizer.init(params), env_state=env_state, obs=obs,
+                      teacher_carry=v_teacher_init0(obs, env_state, env_params), key=k_run,
+                      update=jnp.int32(0), env_steps=jnp.int32(0))
+        return _start_state(distill.weight_average, fields)
 
     def update(ds: DistillState):
         beta = jnp.clip(1.0 - ds.env_steps.astype(jnp.float32) / beta_steps, 0.0, 1.0)
@@ -159,6 +200,7 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
             metrics["teacher_gain"] = pmean(jnp.mean(traj["weight"]), axis_name)
         new = ds.replace(params=params, opt_state=opt_state, env_state=r.env_state, obs=r.obs, teacher_carry=r.carry,
                          key=key, update=ds.update + 1, env_steps=ds.env_steps + config.steps_per_update)
+        new = _averaged(new, ds, distill.weight_average, metrics)
         metrics["env_steps"] = new.env_steps
         return new, metrics
 

@@ -20,7 +20,7 @@ from jax.sharding import PartitionSpec as P
 from jaxclass import nets
 from jaxclass.policies import as_stateful, teacher_policy
 from jaxclass.ppo import DistillConfig, Phase, make_trainer
-from jaxclass.ppo.distill import DistillState, make_distiller
+from jaxclass.ppo.distill import AveragedDistillState, DistillState, make_distiller
 from jaxclass.ppo.sharding import DATA, data_mesh, shard_stage, state_specs
 from jaxclass.ppo.trainer import TrainState
 from jaxclass.sim import EnvParams, reset, step_batch
@@ -80,7 +80,8 @@ def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
     d = make_distiller(config.ppo, config.distill, env_params, reset, env_step_batch, net, net_init, env_params.obs_dim,
                        teacher_init, teacher_act, axis_name=DATA if num_devices > 1 else None, num_shards=num_devices,
                        teacher_for=teacher_for, teacher_weight=teacher_weight)
-    f = _over_devices(num_devices, DistillState, {
+    state_cls = AveragedDistillState if config.distill.weight_average > 0 else DistillState
+    f = _over_devices(num_devices, state_cls, {
         "fresh": (over_seeds(lambda k: d.init(k), config.run.num_seeds), (P(),), "state"),
         "chunk": (over_seeds(d.update_chunk, config.run.num_seeds), ("state",), ("state", P()))})
     return _host_args(f["fresh"]), f["chunk"]

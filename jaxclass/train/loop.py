@@ -17,6 +17,7 @@ import jax.numpy as jnp
 from jaxclass import files
 from jaxclass.policies import save_policy
 from jaxclass.ppo import checkpoint
+from jaxclass.ppo.distill import AveragedDistillState, distilled_params
 from jaxclass.ppo.sharding import data_mesh, place, state_specs, to_host
 from jaxclass.sim.state import ADDED_FIELDS
 from jaxclass.train import compiled, report
@@ -26,6 +27,7 @@ from jaxclass.train_config import PHASE_FIELDS, TrainConfig, as_train_config
 CHECKPOINT = "checkpoint.npz"
 POLICY = files.POLICY_FILE  # the final policy in the run folder
 METRICS = "metrics.jsonl"  # one row per update
+LIVE_STUDENT = "live_student"  # folder of the student's own weights after a weight-averaged distillation
 
 
 class NonFiniteLoss(RuntimeError):
@@ -93,6 +95,8 @@ def run(config: TrainConfig, out: Path, resume: bool = False, log=print, on_chun
                 log(f"stopped after {prog.total_updates - stop_at + stop_after} updates (--stop-after); "
                     f"checkpoint in {out / CHECKPOINT}; continue with --resume {out}")
                 return {"stopped": True, "total_updates": prog.total_updates}
+            if isinstance(prog.state, AveragedDistillState):
+                _save_live_student(config, out, prog.state, main_process, log)
             prog.pos, prog.update_in_stage = prog.pos + 1, 0
     except KeyboardInterrupt:
         # the state of the stage under way; between stages (or with several processes) the last
@@ -165,7 +169,7 @@ def _enter_stage(config, plan, prog: Progress):
     if prog.update_in_stage:
         return ts
     if prog.pos > 0 and plan[prog.pos - 1].is_distill:
-        return fresh(keys, ts.params)
+        return fresh(keys, distilled_params(ts))  # the Polyak average, where the distillation kept one
     return init(keys, ts.params, ts.opt_state, ts.kl_coef, ts.update, jnp.zeros_like(ts.env_steps))
 
 
@@ -206,6 +210,20 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
         if stop_at is not None and prog.total_updates >= stop_at:
             return True
     return False
+
+
+def _save_live_student(config, out: Path, ds, main_process: bool, log) -> None:
+    """The student's own (not averaged) weights at the end of a weight-averaged distillation, as a policy
+    folder (`evaluate --policy OUT/live_student`): the run's twin without the average, for comparison."""
+    params = to_host(ds.params)  # every process (a collective with several)
+    if not main_process:
+        return
+    path = out / LIVE_STUDENT / POLICY
+    path.parent.mkdir(exist_ok=True)
+    save_policy(path, config.network.name, config.env.obs_dim, params, config.network.config,
+                config.env.replace(randomize_beliefs=False))
+    log(f"distillation done: the PPO phases start from the weights' Polyak average; the live student's own "
+        f"weights are in {path.parent}")
 
 
 def _finish(config, out: Path, ts, main_process: bool, log) -> dict:
