@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28, written 2026-12-22 14:00 UTC, before these runs start.
+# Issue 28, written 2026-12-22 13:50-13:54 UTC, committed before these runs started.
 # Does a Polyak average of the student's weights over a DAgger round (DistillConfig.weight_average, --weight-average)
 # keep more of the search's signal than the live student? docs/results/label_noise_seed0/: a label is ~95% noise and
 # a round moves the student 6-12x the signal, mostly off it; an average over the round should cancel part of that move.
