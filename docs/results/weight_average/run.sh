@@ -50,6 +50,18 @@ case "$1" in
     taskset -c $3 python -m jaxclass.train --preset distill --network attention --net init_from=$RUN/ema_s$2/live_student \
       --net init_seed=0 --teacher '' --distill-steps 0 --phases 4096:20:40 --learning-rate 1e-5 --closing-episodes 0 \
       --seed 99$((1 + $2)) --cpu-cores $3 --out $RUN/live_s$2 >> $RUN/live_s$2.log 2>&1 ;;
+  evalseed)  # S CORE (added 14:30, before any result: seed S's two arms on one core as soon as its run ends, so
+             # the seed that ends first does not wait; then `merge`)
+    for D in constant_velocity social_forces; do
+      taskset -c $3 python -m jaxclass.evaluate --policy $RUN/ema_s$2,$RUN/live_s$2 --targets 1 --episodes 800 \
+        --seed 6812 --dynamics $D --out $RUN/s$2-one-$D > $RUN/s$2-one-$D.log 2>&1
+      taskset -c $3 python -m jaxclass.evaluate --policy $RUN/ema_s$2,$RUN/live_s$2 --targets 5,10,20,40 \
+        --episodes 120 --seed 6811 --dynamics $D --out $RUN/s$2-$D > $RUN/s$2-$D.log 2>&1
+    done ;;
+  merge)
+    for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
+      python -m jaxclass.evaluate --merge $P0/part0-$S,$RUN/s0-$S,$RUN/s1-$S --out $RUN/eval-$S
+    done ;;
   eval)
     evalone 0 constant_velocity & evalone 1 social_forces & wait
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
