@@ -52,11 +52,14 @@ case "$1" in
       --seed 99$((1 + $2)) --cpu-cores $3 --out $RUN/live_s$2 >> $RUN/live_s$2.log 2>&1 ;;
   evalseed)  # S CORE (added 14:30, before any result: seed S's two arms on one core as soon as its run ends, so
              # the seed that ends first does not wait; then `merge`)
+    # (15:28, before any result: the paired 5-40 cells first, the lone targets after, the session may end first)
+    for D in constant_velocity social_forces; do
+      taskset -c $3 python -m jaxclass.evaluate --policy $RUN/ema_s$2,$RUN/live_s$2 --targets 5,10,20,40 \
+        --episodes 120 --seed 6811 --dynamics $D --out $RUN/s$2-$D > $RUN/s$2-$D.log 2>&1
+    done
     for D in constant_velocity social_forces; do
       taskset -c $3 python -m jaxclass.evaluate --policy $RUN/ema_s$2,$RUN/live_s$2 --targets 1 --episodes 800 \
         --seed 6812 --dynamics $D --out $RUN/s$2-one-$D > $RUN/s$2-one-$D.log 2>&1
-      taskset -c $3 python -m jaxclass.evaluate --policy $RUN/ema_s$2,$RUN/live_s$2 --targets 5,10,20,40 \
-        --episodes 120 --seed 6811 --dynamics $D --out $RUN/s$2-$D > $RUN/s$2-$D.log 2>&1
     done ;;
   merge)
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
