@@ -200,8 +200,10 @@ def test_files_of_todays_format_still_load():
     flat = {name: tree[branch][field] for name, (branch, field) in FLAT_NAMES.items()}
     # fields added since keep their defaults
     assert dict(flat, env=tree["env"]) == dict(raw, teacher_setting=[], teacher_prior="shipped", label_weight="uniform",
-                                         weight_average=0.0)
+                                         weight_average=0.0, last_chunk="exact")
     assert TrainConfig.from_dict(tree) == config
+    from jaxclass.train.cli import saved_run_config
+    assert saved_run_config(raw).ppo.last_chunk == "whole"  # the run itself resumes as it was trained
     trained = load_policy(data / "policy_2026-12-17.npz")
     assert trained.network == "deepsets" and trained.env.fusion_info_power == 4.0
     assert np.shape(jax.tree_util.tree_leaves(trained.params)[0])[0] == 2  # two seeds

@@ -13,6 +13,7 @@ from jaxclass import settings
 from jaxclass.validate import check_choice, check_float, check_int
 
 LR_SCHEDULES = ("constant", "linear", "cosine")
+LAST_CHUNKS = ("exact", "whole")  # PPOConfig.last_chunk
 
 
 @dataclasses.dataclass(frozen=True)
@@ -56,6 +57,10 @@ class PPOConfig:
     kl_coef_init: float = 0.2  # RLlib kl_coeff
     kl_target: float = 0.01  # RLlib kl_target
     updates_per_chunk: int = 5  # updates compiled as one lax.scan between host reports
+    # a stage's last chunk: "exact" runs only the updates the stage has left (one more compilation);
+    # "whole" runs all updates_per_chunk and keeps the state past the stage's count, as every run before
+    # 2026-12-23 did (docs/training.md "The last chunk of a stage"); only for reproducing those runs
+    last_chunk: str = "exact"
 
     def __post_init__(self):
         if not isinstance(self.phases, tuple) or not self.phases or not all(isinstance(p, Phase) for p in self.phases):
@@ -73,6 +78,7 @@ class PPOConfig:
             check_float(self, name, 0.0, 1.0)
         check_float(self, "clip_eps", 0.0, 1.0, open_lo=True)
         check_choice(self, "lr_schedule", LR_SCHEDULES)
+        check_choice(self, "last_chunk", LAST_CHUNKS)
         check_float(self, "lr_end_factor", 0.0, 1.0)
 
     @property

@@ -79,7 +79,8 @@ def polyak(avg: chex.ArrayTree, params: chex.ArrayTree, decay: float) -> chex.Ar
 @dataclasses.dataclass(frozen=True)
 class Distiller:
     """`init(key, params=None) -> DistillState`, `update(state) -> (state, metrics)`,
-    `update_chunk(state) -> (state, metrics stacked over the chunk)`."""
+    `update_chunk(state, length=None) -> (state, metrics stacked over the chunk's updates)` (`length`
+    updates, default `updates_per_chunk`)."""
 
     init: Callable
     update: Callable
@@ -204,7 +205,8 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
         metrics["env_steps"] = new.env_steps
         return new, metrics
 
-    def update_chunk(ds: DistillState):
-        return jax.lax.scan(lambda s, _: update(s), ds, None, length=config.updates_per_chunk)
+    def update_chunk(ds: DistillState, length: int | None = None):
+        n = config.updates_per_chunk if length is None else length  # `length` updates (default updates_per_chunk)
+        return jax.lax.scan(lambda s, _: update(s), ds, None, length=n)
 
     return Distiller(init=init, update=update, update_chunk=update_chunk)

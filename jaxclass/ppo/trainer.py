@@ -44,8 +44,8 @@ class TrainState:
 class Trainer:
     """Pure functions of one phase: `init(key, params=None, opt_state=None, ...)`,
     `rollout(state) -> (state, trajectory, advantages, targets, episode sums)`, `update(state) ->
-    (state, metrics)` and `update_chunk(state) -> (state, metrics)` with metrics stacked over the
-    chunk's updates."""
+    (state, metrics)` and `update_chunk(state, length=None) -> (state, metrics)`: `length` updates
+    (default `updates_per_chunk`), metrics stacked over them."""
 
     init: Callable
     rollout: Callable
@@ -123,7 +123,9 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
         metrics["env_steps"] = new.env_steps
         return new, metrics
 
-    def update_chunk(ts: TrainState):
-        return jax.lax.scan(lambda s, _: update(s), ts, None, length=config.updates_per_chunk)
+    def update_chunk(ts: TrainState, length: int | None = None):
+        # `length` updates (default `updates_per_chunk`): a stage's last chunk runs only what the stage has left
+        n = config.updates_per_chunk if length is None else length
+        return jax.lax.scan(lambda s, _: update(s), ts, None, length=n)
 
     return Trainer(init=init, rollout=rollout, update=update, update_chunk=update_chunk)

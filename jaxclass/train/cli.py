@@ -159,11 +159,20 @@ def _check_flags(args, ap):
     return job
 
 
+def saved_run_config(data) -> TrainConfig:
+    """The TrainConfig of a run folder's config.json. One written before `PPOConfig.last_chunk` existed
+    (2026-12-23) was trained with whole last chunks, so it continues with "whole" (docs/training.md)."""
+    config = TrainConfig.from_dict(data)
+    if isinstance(data, dict) and "last_chunk" not in data and "last_chunk" not in (data.get("ppo") or {}):
+        config = config.replace(ppo=dataclasses.replace(config.ppo, last_chunk="whole"))
+    return config
+
+
 def _resumed_config(folder: Path, ap) -> TrainConfig:
     if not (folder / "config.json").exists():
         ap.error(f"--resume {folder}: no config.json there (not a run folder)")
     try:
-        config = TrainConfig.from_dict(json.loads((folder / "config.json").read_text()))
+        config = saved_run_config(json.loads((folder / "config.json").read_text()))
     except (ValueError, TypeError, json.JSONDecodeError) as err:
         ap.error(f"--resume {folder}: {err}")
     try:

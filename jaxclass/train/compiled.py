@@ -82,9 +82,8 @@ def _build_distill(config: TrainConfig, env_step_batch, num_devices: int):
                        teacher_for=teacher_for, teacher_weight=teacher_weight)
     state_cls = AveragedDistillState if config.distill.weight_average > 0 else DistillState
     f = _over_devices(num_devices, state_cls, {
-        "fresh": (over_seeds(lambda k: d.init(k), config.run.num_seeds), (P(),), "state"),
-        "chunk": (over_seeds(d.update_chunk, config.run.num_seeds), ("state",), ("state", P()))})
-    return _host_args(f["fresh"]), f["chunk"]
+        "fresh": (over_seeds(lambda k: d.init(k), config.run.num_seeds), (P(),), "state")})
+    return _host_args(f["fresh"]), _chunks(d.update_chunk, config, num_devices, state_cls)
 
 
 @functools.lru_cache(maxsize=16)
@@ -101,11 +100,27 @@ def _build(config: TrainConfig, phase: Phase, env_step_batch, num_devices: int):
     f = _over_devices(num_devices, TrainState, {
         "fresh": (over_seeds(lambda k: tr.init(k), s), (P(),), "state"),  # a new learner
         "fresh_on": (over_seeds(lambda k, params: tr.init(k, params), s), (P(), P()), "state"),  # new optimiser on params
-        "init": (over_seeds(tr.init, s), (P(),) * 6, "state"),  # kept learner, new episodes
-        "chunk": (over_seeds(tr.update_chunk, s), ("state",), ("state", P()))})
+        "init": (over_seeds(tr.init, s), (P(),) * 6, "state")})  # kept learner, new episodes
     fresh, fresh_on = _host_args(f["fresh"]), _host_args(f["fresh_on"])
     return (lambda keys, params=None: fresh(keys) if params is None else fresh_on(keys, params)), \
-        _host_args(f["init"]), f["chunk"]
+        _host_args(f["init"]), _chunks(tr.update_chunk, config, num_devices, TrainState)
+
+
+def _chunks(update_chunk, config: TrainConfig, num_devices: int, state_cls):
+    """`chunk(state, updates=None)`: `updates` updates (default `updates_per_chunk`) in one compiled
+    scan, each length compiled once (the stage builders are cached, so the compilations are kept)."""
+    @functools.lru_cache(maxsize=None)
+    def of_length(n: int):
+        fn = over_seeds(functools.partial(update_chunk, length=n), config.run.num_seeds)
+        return _over_devices(num_devices, state_cls, {"chunk": (fn, ("state",), ("state", P()))})["chunk"]
+
+    def chunk(state, updates: int | None = None):
+        n = config.ppo.updates_per_chunk if updates is None else updates
+        if not isinstance(n, int) or n < 1:
+            raise ValueError(f"chunk: updates must be an int >= 1, got {updates!r}")
+        return of_length(n)(state)
+
+    return chunk
 
 
 def over_seeds(fn, num_seeds: int):

@@ -183,12 +183,13 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
     total_planned = planned_steps(config, stages_of(config))
     while prog.update_in_stage < n_updates:
         t0 = time.perf_counter()
-        new_ts, metrics = chunk(prog.state)
+        new_ts, metrics = chunk(prog.state, _chunk_length(config, n_updates - prog.update_in_stage,
+                                                          None if stop_at is None else stop_at - prog.total_updates))
         rows = report.host_metrics(to_host(metrics))  # blocks until the chunk is done
         dt = time.perf_counter() - t0
         if not all(r["loss"] is not None and math.isfinite(r["loss"]) for r in rows):
             raise NonFiniteLoss(f"non-finite loss at update {prog.total_updates + 1}-{prog.total_updates + len(rows)}")
-        take = min(len(rows), n_updates - prog.update_in_stage)  # the last chunk may overshoot the stage
+        take = min(len(rows), n_updates - prog.update_in_stage)  # last_chunk "whole": rows past the stage dropped
         prog.state = new_ts
         for r in rows[:take]:
             prog.total_updates += 1
@@ -210,6 +211,15 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
         if stop_at is not None and prog.total_updates >= stop_at:
             return True
     return False
+
+
+def _chunk_length(config, left_in_stage: int, left_to_stop: int | None) -> int:
+    """Updates in the next chunk: `updates_per_chunk`, or fewer where the stage (or `--stop-after`) ends
+    sooner (`last_chunk` "exact"); always `updates_per_chunk` with "whole", as runs before 2026-12-23 did."""
+    n = config.ppo.updates_per_chunk
+    if config.ppo.last_chunk == "whole":
+        return n
+    return max(1, min(n, left_in_stage, n if left_to_stop is None else left_to_stop))
 
 
 def _save_live_student(config, out: Path, ds, main_process: bool, log) -> None:
