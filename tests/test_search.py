@@ -82,6 +82,31 @@ def test_the_plan_scores_at_least_the_prior():
     np.testing.assert_allclose(float(gain), float(s_best - s_prior), rtol=1e-4, atol=1e-5)
 
 
+def test_repeated_plans_fly_the_mean_of_independent_plans():
+    """`repeats` K: the plan is the mean of K plans made with `split(key, K)`, its gain their mean gain (each plan
+    recomputed on its own here); K = 1 is `plan` itself; the first action flies the mean plan's first step."""
+    _, state = reset(jax.random.PRNGKey(6), PARAMS)
+    obs = observe(state, PARAMS)
+    key, previous = jax.random.PRNGKey(8), 0.1 * jnp.ones((3, 3))
+    plan = jax.jit(SEARCH.plan, static_argnums=2)
+    one = [plan(k, state, PARAMS, previous) for k in jax.random.split(key, 3)]
+    repeated = dataclasses.replace(SEARCH, repeats=3)
+    mean_plan, mean_gain = jax.jit(repeated.repeated_plan, static_argnums=2)(key, state, PARAMS, previous)
+    np.testing.assert_allclose(np.asarray(mean_plan), np.mean([np.asarray(p) for p, _ in one], axis=0), atol=1e-6)
+    np.testing.assert_allclose(float(mean_gain), np.mean([float(g) for _, g in one]), rtol=1e-5, atol=1e-6)
+    assert np.ptp([np.asarray(p) for p, _ in one], axis=0).max() > 1e-3  # the three plans differ: the mean averages
+    for got, want in zip(jax.jit(SEARCH.repeated_plan, static_argnums=2)(key, state, PARAMS, previous),
+                         plan(key, state, PARAMS, previous)):
+        np.testing.assert_array_equal(np.asarray(got), np.asarray(want))
+    action, (current, flown, gain) = jax.jit(repeated.__call__, static_argnums=3)(
+        key, obs, state, PARAMS, repeated.init(obs, state, PARAMS))
+    np.testing.assert_allclose(np.asarray(current), np.asarray(
+        jax.jit(repeated.repeated_plan, static_argnums=2)(key, state, PARAMS, jnp.zeros((3, 3)))[0]), atol=1e-6)
+    mean = APPLY(NET_PARAMS, obs.features, obs.mask)[0]
+    np.testing.assert_allclose(np.asarray(action), np.clip(np.clip(mean, -1, 1) + current[0], -1, 1), atol=1e-6)
+    assert int(flown) == 1 and float(gain) >= 0.0
+
+
 # a prior at `p` on its first action component and at 0 on the others, which the perturbations move; its critic is
 # a smooth function of the observation (where the targets are seen), so the bootstrapped scores differ with where
 # the drone ends. Past the bound (p = 5: ten noise stds past 1) plans are chosen by components 1-2, whatever they
@@ -139,7 +164,7 @@ def test_raw_and_box_fly_the_same_where_the_prior_is_inside_the_box():
 
 @pytest.mark.parametrize("field,value", [("samples", 1), ("horizon", 0), ("noise", -0.1), ("gamma", 1.5),
                                          ("replan", 4), ("perturb_steps", 7), ("perturb_space", "out"),
-                                         ("temperature", -0.1)])
+                                         ("temperature", -0.1), ("repeats", 0)])
 def test_bad_settings_name_the_field(field, value):
     with pytest.raises(ValueError, match=field):
         Search(APPLY, NET_PARAMS, **dict(SMALL, **{field: value}))

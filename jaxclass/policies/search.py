@@ -15,6 +15,9 @@ steps flown, so the chosen plan never scores below the prior's on the simulated 
 `temperature` > 0 it flies instead the candidates' score-weighted mean (`Search.combine`). Each plan's
 `gain`, the best score minus the prior's (>= 0, in units of the reward), is kept in the carry: how much
 the search found at that state, a DAgger label's weight (`DistillConfig.label_weight`, docs/search.md).
+With `repeats` K > 1 each plan is made K times with independent keys (perturbations and simulated
+draws) and the search flies their mean, its gain the mean of theirs: a DAgger label whose noise (the
+luck of one plan's draws, ~95% of a cheap label: docs/search.md) is cut K times at K times the cost.
 
 Where the perturbation is added (`perturb_space`, a choice the paper does not make; docs/search.md):
 "box" flies clip(clip(mean) + delta): at a bound of the box every perturbation that changes the
@@ -24,8 +27,8 @@ simulator clips what it flies, `sanitize_action`, so it flies clip(mean + delta)
 inside the box both fly the same, and where it is past a bound the label's offset from the mean is
 the chosen perturbation itself, as likely outward as inward unless the score prefers one.
 
-Cost per plan: samples x horizon simulated steps and prior evaluations (batched over samples);
-per step of the episode, that over `replan`. A reference, not a deployable policy: it reads the
+Cost per plan: repeats x samples x horizon simulated steps and prior evaluations (batched over samples
+and repeats); per step of the episode, that over `replan`. A reference, not a deployable policy: it reads the
 true state and simulates the future (as `jaxclass.policies.planner` does).
 """
 
@@ -62,6 +65,7 @@ class Search:
     bootstrap: bool = True  # add the prior's value of the last simulated state
     perturb_space: str = "box"  # "box": clip(clip(mean) + delta); "raw": mean + delta (module docstring)
     temperature: float = 0.0  # 0: fly the best sequence; > 0: their score-weighted mean (`combine`)
+    repeats: int = 1  # plans made with independent keys at each replan, their mean flown (module docstring)
     name: str = "search"
     stateful = True
 
@@ -73,6 +77,7 @@ class Search:
         check_float(self, "noise", 0.0, 2.0)
         check_float(self, "gamma", 0.0, 1.0)
         check_float(self, "temperature", 0.0, 100.0)
+        check_int(self, "repeats", 1, 1024)
         if self.perturb_space not in ("box", "raw"):
             raise ValueError(f"Search.perturb_space must be 'box' or 'raw', got {self.perturb_space!r}")
         if self.replan > self.perturb_steps:
@@ -130,6 +135,14 @@ class Search:
         scores = self.scores(k_sim, state, params, cands)
         return self.combine(cands, scores), jnp.max(scores) - scores[0]
 
+    def repeated_plan(self, key, state, params, previous):
+        """`plan` itself where `repeats` is 1; else the mean of `repeats` plans made with the keys
+        `jax.random.split(key, repeats)` (each from the same state and `previous`), and their mean gain."""
+        if self.repeats == 1:
+            return self.plan(key, state, params, previous)
+        plans, gains = jax.vmap(lambda k: self.plan(k, state, params, previous))(jax.random.split(key, self.repeats))
+        return jnp.mean(plans, axis=0), jnp.mean(gains)
+
     def combine(self, cands, scores):
         """The plan from (S, perturb_steps, 3) candidates and their (S,) scores: the best one where
         `temperature` is 0; else their mean weighted by softmax(z / temperature), z the scores
@@ -145,7 +158,7 @@ class Search:
         current, flown, gain = carry
         need = flown >= self.replan
         shifted = jnp.concatenate([current[self.replan:], jnp.zeros((self.replan, 3))])
-        current, gain, flown = jax.lax.cond(need, lambda: (*self.plan(key, state, params, shifted), jnp.int32(0)),
+        current, gain, flown = jax.lax.cond(need, lambda: (*self.repeated_plan(key, state, params, shifted), jnp.int32(0)),
                                             lambda: (current, gain, flown))
         action = self._act(obs, current[flown])
         return action, (current, flown + 1, gain)

@@ -24,8 +24,11 @@ R2=docs/results/exit_gain_round2_140
 stage() {  # FROM SEED CORE OUT
   taskset -c $3 python -m jaxclass.train --preset distill --network attention --net init_from=$1 --net init_seed=0 \
     --teacher '' --distill-steps 0 --phases 196608:1:40 --learning-rate 1e-4 --seed $2 --cpu-cores $3 \
-    --closing-episodes 0 --out $RUN/$4 >> $RUN/$4.log 2>&1
+    --closing-episodes 0 --last-chunk whole --out $RUN/$4 >> $RUN/$4.log 2>&1
 }
+# 2026-12-23: --last-chunk whole (docs/training.md, "The last chunk of a stage") keeps the stage as r3_140_s0 ran it
+# (its last chunk whole; the 2 updates past its 48 run at learning rate 0, so the weights are the same either way);
+# the resumed round3_s1 continues with whole by itself (its config.json predates the setting)
 evalpart() {  # CORE POLICIES PART
   for D in constant_velocity social_forces; do
     taskset -c $1 python -m jaxclass.evaluate --policy $2 --targets 1 --episodes 800 --seed 6812 --dynamics $D \
