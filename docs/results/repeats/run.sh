@@ -27,8 +27,19 @@ evaldyn() {  # CORE DYNAMICS
   taskset -c $1 python -m jaxclass.evaluate --policy $RUN/k1,$RUN/k4 --targets 20,40 --episodes 120 --seed 6811 \
     --dynamics $2 --out $RUN/$2 > $RUN/$2.log 2>&1
 }
+evalarm() {  # K CORE: one arm on both dynamics (the same episodes as evaldyn's: keyed by seed, dynamics, count)
+  for D in constant_velocity social_forces; do
+    taskset -c $2 python -m jaxclass.evaluate --policy $RUN/k$1 --targets 20,40 --episodes 120 --seed 6811 \
+      --dynamics $D --out $RUN/k$1-$D > $RUN/k$1-$D.log 2>&1
+  done
+}
 case "$1" in
   k4) arm 4 $2 ;;
   k1) arm 1 $2 ;;
   eval) evaldyn 0 constant_velocity & evaldyn 1 social_forces & wait ;;
+  # added 03:35, before either arm ended: each arm evaluated as soon as it ends, then merged into DIR/{cv,sf}
+  k1eval) arm 1 $2; evalarm 1 $2 ;;
+  k4eval) arm 4 $2; evalarm 4 $2 ;;
+  merge) for D in constant_velocity social_forces; do
+           python -m jaxclass.evaluate --merge $RUN/k1-$D,$RUN/k4-$D --out $RUN/$D; done ;;
 esac
