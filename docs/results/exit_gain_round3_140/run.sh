@@ -42,6 +42,8 @@ case "$1" in
   resume1)  # added 2026-12-22 12:00: round3_s1 ran 40 of its 65 updates this session (28-32 labelled steps/s, beside
             # other work); its checkpoint is committed in partial/ and resumes exactly; then its stage, as train1
             # 2026-12-22 14:07: resumed to 50 of 65 (34 steps/s) and stopped for docs/results/weight_average/; partial/ holds 50
+            # 2026-12-23 03:02: resumed to the end (55 steps/s), then its stage and eval1 (eval1's four evaluations run
+            # one after another on core 0, the other core being busy); round3_s1/ and r3_140_s1/ hold them, partial/ removed
     [ -f $RUN/round3_s1/checkpoint.npz ] || { mkdir -p $RUN/round3_s1 && cp $HERE/partial/{checkpoint.npz,config.json,metrics.jsonl} $RUN/round3_s1/; }
     taskset -c 0 python -m jaxclass.train --resume $RUN/round3_s1 --cpu-cores 0 >> $RUN/round3_s1.log 2>&1
     stage $RUN/round3_s1 989 0 r3_140_s1 ;;
