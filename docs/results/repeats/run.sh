@@ -40,6 +40,8 @@ case "$1" in
   # added 03:35, before either arm ended: each arm evaluated as soon as it ends, then merged into DIR/{cv,sf}
   k1eval) arm 1 $2; evalarm 1 $2 ;;
   k4eval) arm 4 $2; evalarm 4 $2 ;;
+  # as run (04:30, before k4 ended): k1eval on core 0; k4 on core 1, its two dynamics then split over both cores
+  # (evaluate --policy RUN/k4 --targets 20,40 --episodes 120 --seed 6811 --dynamics D, one per core), then merge
   merge) for D in constant_velocity social_forces; do
            python -m jaxclass.evaluate --merge $RUN/k1-$D,$RUN/k4-$D --out $RUN/$D; done ;;
 esac
