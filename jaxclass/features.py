@@ -10,4 +10,13 @@ FACING = slice(4, 6)  # (cos, sin) of target heading - drone yaw
 BELIEF_ENTROPY = 6  # normalised entropy of the belief, [0, 1]
 MEASUREMENT_ENTROPY = 7  # normalised entropy of the current measurement, 1 if unseen
 CLASSIFIED = 8  # classified flag, 0 or 1
-NUM_FEATURES = 9  # EnvParams.obs_dim
+NUM_FEATURES = 9  # EnvParams.obs_dim with EnvParams.features = "paper"
+
+# EnvParams.features = "arena" appends where things are in the arena (world frame, the arena's
+# centre at 0, its walls at -1 and 1), which the body-frame columns above leave out: the policy
+# then knows a target's rebound coming and a wall behind it (issue 28).
+TARGET_ARENA = slice(9, 11)  # target position (x, y) / (arena_size / 2) - 1, in [-1, 1]
+DRONE_ARENA = slice(11, 13)  # drone position (x, y) / (arena_size / 2) - 1, the same on every row
+DRONE_YAW = slice(13, 15)  # (cos, sin) of the drone's yaw: how the body frame lies in the arena
+NUM_ARENA_FEATURES = 15
+FEATURE_SETS = {"paper": NUM_FEATURES, "arena": NUM_ARENA_FEATURES}  # EnvParams.features -> obs_dim

@@ -7,6 +7,11 @@ Feature order (EnvParams.obs_dim = 9), body frame x forward, y left:
   6    normalised entropy of the belief                              ([0, 1])
   7    normalised entropy of the current measurement                 ([0, 1], 1 if unseen)
   8    classified flag                                               (0 or 1)
+With EnvParams.features = "arena" (obs_dim 15; jaxclass.features), world frame, arena centre 0,
+walls at -1 and 1:
+  9-10  target position / (arena_size / 2) - 1
+  11-12 drone position / (arena_size / 2) - 1 (the same on every row)
+  13-14 (cos, sin) of the drone's yaw
 Padded slots are all zeros and have mask False.
 """
 
@@ -26,16 +31,22 @@ def observe(state: EnvState, params: EnvParams) -> Observation:
     rel_pos = rotate(state.target_pos - state.drone_pos, -yaw) / params.obs_pos_scale
     rel_vel = rotate(state.target_vel - state.drone_vel, -yaw) / params.obs_vel_scale
     rel_heading = state.target_heading - yaw
-    feats = jnp.concatenate(
-        [
-            rel_pos,
-            rel_vel,
-            jnp.stack([jnp.cos(rel_heading), jnp.sin(rel_heading)], -1),
-            normalized_entropy(state.belief)[:, None],
-            normalized_entropy(state.measurement)[:, None],
-            state.classified.astype(jnp.float32)[:, None],
-        ],
-        axis=-1,
-    )
+    columns = [
+        rel_pos,
+        rel_vel,
+        jnp.stack([jnp.cos(rel_heading), jnp.sin(rel_heading)], -1),
+        normalized_entropy(state.belief)[:, None],
+        normalized_entropy(state.measurement)[:, None],
+        state.classified.astype(jnp.float32)[:, None],
+    ]
+    if params.features == "arena":
+        half = 0.5 * params.arena_size
+        m = state.target_pos.shape[0]
+        columns += [
+            state.target_pos / half - 1.0,
+            jnp.broadcast_to(state.drone_pos / half - 1.0, (m, 2)),
+            jnp.broadcast_to(jnp.stack([jnp.cos(yaw), jnp.sin(yaw)]), (m, 2)),
+        ]
+    feats = jnp.concatenate(columns, axis=-1)
     feats = jnp.where(state.active[:, None], feats, 0.0).astype(jnp.float32)
     return Observation(features=feats, mask=state.active)

@@ -14,7 +14,7 @@ import jax
 
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass import settings
-from jaxclass.features import NUM_FEATURES
+from jaxclass.features import FEATURE_SETS
 from jaxclass.validate import check_choice, check_float, check_int
 from jaxclass.sim import observation_model
 from jaxclass.sim.goal_walkers import GoalWalkerParams
@@ -124,6 +124,9 @@ class EnvParams:
     # --- observation scaling -------------------------------------------------------------------
     obs_pos_scale: float = 10.0  # m, relative positions are divided by this
     obs_vel_scale: float = 2.0  # m/s, relative velocities are divided by this
+    # which columns a target's row has (jaxclass.features): "paper" (the paper's 9, body frame) or
+    # "arena" (those and 6 more: the target's and the drone's place in the arena, the drone's yaw)
+    features: str = "paper"
 
     def __post_init__(self) -> None:
         check_int(self, "max_targets", 1, 1000)
@@ -177,6 +180,7 @@ class EnvParams:
             raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
                              f"got {self.pose_library!r}")
         check_choice(self, "fusion", FUSIONS)
+        check_choice(self, "features", tuple(FEATURE_SETS))
         check_choice(self, "fusion_pool", FUSION_POOLS)
         check_float(self, "min_views", 0.0, 100.0)
         check_float(self, "fusion_info_power", 0.0, 100.0)
@@ -245,7 +249,7 @@ class EnvParams:
     @property
     def obs_dim(self) -> int:
         """Length of one target's feature vector (`jaxclass.features`, `jaxclass.sim.observation`)."""
-        return NUM_FEATURES
+        return FEATURE_SETS[self.features]
 
     def replace(self, **changes) -> "EnvParams":
         """A copy with some fields changed (validated again)."""

@@ -43,6 +43,8 @@ def warm_started(net_init, network_config):
             raise ValueError(f"network_config.init_from: {what} is a team policy; it starts a team network only "
                              f"(--network attention_team)")
         loaded = {k: base[k] for k in copied}
+        if trained.network == "attention":
+            loaded["sab"] = with_new_inputs(loaded["sab"], params["sab"]["q"]["w"].shape[0], what)
         shapes = lambda tree: jax.tree_util.tree_map(jnp.shape, tree)
         if shapes({k: params[k] for k in copied}) != shapes(loaded):
             raise ValueError(f"network_config.init_from: {what}'s parameters do not fit this network's config "
@@ -50,3 +52,19 @@ def warm_started(net_init, network_config):
         return dict(params, **loaded)
 
     return init
+
+
+def with_new_inputs(sab: dict, d_in: int, what: str) -> dict:
+    """A set-encoder block trained on fewer feature columns, given `d_in` inputs: the extra
+    columns (appended last, `jaxclass.features`: the "arena" set extends the "paper" one) enter its
+    query, key and value layers with zero weights, so the network starts as the trained policy
+    exactly and learns what the new columns are worth."""
+    have = sab["q"]["w"].shape[0]
+    if have == d_in:
+        return sab
+    if have > d_in:
+        raise ValueError(f"network_config.init_from: {what} reads {have} feature columns, this environment gives "
+                         f"{d_in} (EnvParams.features); it can start a network with as many or more only")
+    pad = lambda layer: dict(layer, w=jnp.concatenate([layer["w"], jnp.zeros((d_in - have,) + layer["w"].shape[1:],
+                                                                            layer["w"].dtype)]))
+    return dict(sab, **{k: pad(sab[k]) for k in ("q", "k", "v")})
