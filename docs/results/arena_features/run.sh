@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28, written 2026-12-23 12:05-12:12 UTC, committed before these runs started.
+# Issue 28, written 2026-12-23 11:40-11:42 UTC, committed before these runs started.
 # Does the policy lack where things are in the arena? The search that labels DAgger simulates the true arena (walls,
 # rebounds), the paper's features are body-frame only: a target about to rebound, or a wall behind the drone, is not
 # in them. EnvParams.features = "arena" (jaxclass.features) appends 6 columns per target row: the target's and the
