@@ -20,7 +20,7 @@ from jaxclass.nets.config_checks import check_dims, check_warm_start
 from jaxclass.nets.heads import apply_heads, init_heads
 from jaxclass.nets.linear import init_linear, linear
 from jaxclass.nets.set_encoder import init_sab, sab
-from jaxclass.validate import check_choice
+from jaxclass.validate import check_choice, check_int
 from jaxclass.nets.network import Network
 
 
@@ -44,9 +44,16 @@ class AttentionConfig:
     # for another observation model or fusion rule (issue 24)
     init_from: str = ""
     init_seed: int = 0
+    # residual layers between the pooling and the heads, e <- e + F(relu(F(e; W_in)); W_out), each
+    # `mlp_width` wide; W_out starts at zero, so a warm start acts exactly as the policy it copies
+    # and the layers add capacity from there (issue 28). 0 = the paper's network. With layers, the
+    # learner batches `apply` by jax.vmap (the hand-written batched backward pass has none).
+    mlp_layers: int = 0
+    mlp_width: int = 256
 
     def __post_init__(self):
-        check_dims(self, "num_heads", "head_dim")
+        check_dims(self, "num_heads", "head_dim", "mlp_width")
+        check_int(self, "mlp_layers", 0, 16)
         check_warm_start(self)
         check_choice(self, "matmul_dtype", MATMUL_DTYPES)
         if not self.log_std_min <= self.log_std_init <= self.log_std_max:
@@ -85,14 +92,22 @@ def make_attention(config: AttentionConfig):
     d = config.num_heads * config.head_dim
 
     def init(key: jax.Array, obs_dim: int) -> dict:
-        k1, k2, k3 = jax.random.split(key, 3)
-        return {"sab": init_sab(k1, obs_dim, config.num_heads, config.head_dim),
-                "pma": init_pma(k2, d, config.num_heads, config.head_dim),
-                "heads": init_heads(k3, d, config.log_std_init)}
+        k1, k2, k3, k4 = jax.random.split(key, 4)
+        params = {"sab": init_sab(k1, obs_dim, config.num_heads, config.head_dim),
+                  "pma": init_pma(k2, d, config.num_heads, config.head_dim),
+                  "heads": init_heads(k3, d, config.log_std_init)}
+        if config.mlp_layers:
+            params["mlp"] = {f"layer{i}": {"in": init_linear(k, d, config.mlp_width, "he_normal"),
+                                           "out": init_linear(k, config.mlp_width, d, "zeros")}
+                             for i, k in enumerate(jax.random.split(k4, config.mlp_layers))}
+        return params
 
     def apply(params: dict, features: jnp.ndarray, mask: jnp.ndarray):
         e1 = sab(params["sab"], features, mask, config.num_heads)
         e2 = pma(params["pma"], e1, mask, config.num_heads)
+        for i in range(config.mlp_layers):
+            layer = params["mlp"][f"layer{i}"]
+            e2 = e2 + linear(layer["out"], jax.nn.relu(linear(layer["in"], e2)))
         return apply_heads(params["heads"], e2, config.log_std_min, config.log_std_max)
 
     def batched(params: dict, features: jnp.ndarray, mask: jnp.ndarray):
@@ -100,4 +115,4 @@ def make_attention(config: AttentionConfig):
         return attention_batch(params, features, mask, config.num_heads, config.log_std_min, config.log_std_max,
                                config.matmul_dtype)
 
-    return Network(init, apply, apply_batched=batched)
+    return Network(init, apply, apply_batched=None if config.mlp_layers else batched)
