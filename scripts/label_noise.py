@@ -231,7 +231,7 @@ def main(argv=None):
     settings = dict(samples=a.samples, horizon=a.horizon, perturb_space="raw")  # DAgger's teacher: 8 x 12
     trained, search = build(a.policy, a.seed_index, settings)
     if a.student:
-        student_params = build(a.student, a.student_seed_index, settings)[1].net_params
+        student = build(a.student, a.student_seed_index, settings)[1]  # its own network (a wider one too)
     base = trained.env if trained.env is not None else EnvParams()
     result = dict(policy=a.policy, seed_index=a.seed_index, student=a.student, search=settings, dynamics=a.dynamics,
                   episodes=a.episodes, every=a.every, snapshots=a.snapshots, repeats=a.repeats, seed=a.seed,
@@ -252,8 +252,8 @@ def main(argv=None):
         extra = {}
         if a.student:
             obs = jax.vmap(observe, in_axes=(0, None))(flat, env)
-            mu = lambda p: jax.vmap(lambda f, k: search.apply(p, f, k)[0])(obs.features, obs.mask)
-            extra["dmu"] = np.asarray(mu(student_params) - mu(search.net_params))
+            mu = lambda net: jax.vmap(lambda f, k: net.apply(net.net_params, f, k)[0])(obs.features, obs.mask)
+            extra["dmu"] = np.asarray(mu(student) - mu(search))
             row["student"] = student_rows(d_arg, gain, extra["dmu"])
         row["seconds"] = round(time.perf_counter() - t0, 1)
         result["counts"][str(n)] = row
