@@ -194,13 +194,16 @@ def test_files_of_todays_format_still_load():
     assert config.env.observation_model == "cnn" and config.env.fusion_pool == "mean"
     assert config.network.config.init_from == "attention" and config.ppo.learning_rate == 1e-4
     assert config.distill == DistillConfig(raw["teacher"], raw["distill_steps"], raw["distill_learning_rate"])
-    assert config.env.randomize_beliefs == raw["randomize_beliefs"] and config.env.to_dict() == raw["env"]
+    env = config.env.to_dict()
+    assert config.env.randomize_beliefs == raw["randomize_beliefs"] and {k: env[k] for k in raw["env"]} == raw["env"]
+    assert {k: v for k, v in env.items() if k not in raw["env"]} == {"features": "paper"}  # added since, at its default
     # every flat field found its branch: flattened back by FLAT_NAMES, the tree gives the file again
     tree = json.loads(json.dumps(config.to_dict()))
     flat = {name: tree[branch][field] for name, (branch, field) in FLAT_NAMES.items()}
     # fields added since keep their defaults
     assert dict(flat, env=tree["env"]) == dict(raw, teacher_setting=[], teacher_prior="shipped", label_weight="uniform",
-                                         weight_average=0.0, last_chunk="exact")
+                                         weight_average=0.0, last_chunk="exact", env=dict(raw["env"], features="paper"),
+                                         network_config=dict(raw["network_config"], mlp_layers=0, mlp_width=256))
     assert TrainConfig.from_dict(tree) == config
     from jaxclass.train.cli import saved_run_config
     assert saved_run_config(raw).ppo.last_chunk == "whole"  # the run itself resumes as it was trained
