@@ -104,3 +104,17 @@ def test_arena_policy_file_records_its_environment(tmp_path):
     init, _ = nets.make("attention", config)
     with pytest.raises(ValueError, match="reads 15 feature columns, this environment gives 9"):
         warm_started(init, config)(jax.random.PRNGKey(0), PAPER.obs_dim)
+
+
+def test_policies_of_two_feature_sets_in_one_run_fail_clearly(tmp_path):
+    run = tmp_path / "arena_run"
+    run.mkdir()
+    params, _ = _network("attention_exit")
+    save_policy(run / files.POLICY_FILE, "attention", ARENA.obs_dim, jax.tree_util.tree_map(lambda x: x[None], params),
+                nets.AttentionConfig(), env=ARENA)
+    with pytest.raises(ValueError, match=r"arena_run read EnvParams.features='arena', this run gives 'paper'"):
+        command_line_env(resolve_policies(f"attention_exit,{run}"), [])
+    with pytest.raises(ValueError, match=r"attention_exit read EnvParams.features='paper', this run gives 'arena'"):
+        command_line_env(resolve_policies(f"{run},attention_exit"), [])
+    env, _ = command_line_env(resolve_policies(f"handcrafted,{run}"), [])  # built-ins read the state, any set
+    assert env.features == "arena"
