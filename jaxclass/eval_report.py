@@ -25,7 +25,7 @@ def merge_results(parts: list[dict]) -> dict:
     merged["methods"] = {}
     for part in parts:
         for k in GRID_KEYS:
-            if part.get(k) != parts[0].get(k):
+            if _episodes_key(part, k) != _episodes_key(parts[0], k):
                 raise UsageError(f"--merge: results differ in {k} ({part.get(k)!r} vs {parts[0].get(k)!r}): "
                                  "not the same episodes")
         for name, cells in part["methods"].items():
@@ -33,6 +33,16 @@ def merge_results(parts: list[dict]) -> dict:
                 raise UsageError(f"--merge: method {name!r} appears twice")
             merged["methods"][name] = cells
     return merged
+
+
+def _episodes_key(result: dict, k: str):
+    """A result's `k` as far as it decides the episodes: the observation's feature set
+    (EnvParams.features) is what a policy reads, not what happens, so it is left out."""
+    v = result.get(k)
+    if k != "env":
+        return v
+    v = EnvParams(min_targets=1, max_targets=1).to_dict() if v is None else v  # absent = the defaults
+    return {f: x for f, x in v.items() if f != "features"}
 
 
 def results_tables(results: dict) -> list[str]:

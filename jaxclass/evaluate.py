@@ -117,7 +117,7 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
     results = {"targets": targets, "dynamics": dynamics, "drone": drone, "episodes": episodes, "seed": seed,
                "time_s": time_s, "cell_keys": CELL_KEYS, "methods": {}}
     changed = {k: v for k, v in env.changed_fields().items()
-               if k not in ("min_targets", "max_targets", "randomize_beliefs", "dynamics", "drone_model")}
+               if k not in ("min_targets", "max_targets", "randomize_beliefs", "dynamics", "drone_model", "features")}
     if changed:
         results["env"] = settings.to_dict(env.replace(min_targets=1, max_targets=1))
     cells = [(d, n) for d in dynamics for n in targets]

@@ -118,3 +118,21 @@ def test_policies_of_two_feature_sets_in_one_run_fail_clearly(tmp_path):
         command_line_env(resolve_policies(f"{run},attention_exit"), [])
     env, _ = command_line_env(resolve_policies(f"handcrafted,{run}"), [])  # built-ins read the state, any set
     assert env.features == "arena"
+
+
+def test_the_feature_set_leaves_the_episodes_alone_and_results_merge(tmp_path):
+    """The same episodes whatever the observation: a rule that reads the state scores the same
+    under both sets, and results of the two merge (a paper and an arena policy side by side)."""
+    import json
+
+    from jaxclass import evaluate
+
+    args = ["--policy", "handcrafted", "--targets", "3", "--episodes", "2", "--dynamics", "constant_velocity",
+            "--time-s", "10"]
+    assert evaluate.main(args + ["--out", str(tmp_path / "p")]) == 0
+    assert evaluate.main(args + ["--env", "features=arena", "--out", str(tmp_path / "a")]) == 0
+    read = lambda d: json.loads((tmp_path / d / "results.json").read_text())["methods"]["handcrafted"]
+    assert read("p") == read("a")
+    (tmp_path / "a" / "results.json").write_text((tmp_path / "a" / "results.json").read_text().replace(
+        '"handcrafted"', '"handcrafted_arena"'))
+    assert evaluate.main(["--merge", f"{tmp_path / 'p'},{tmp_path / 'a'}", "--out", str(tmp_path / "m")]) == 0

@@ -17,9 +17,12 @@ def cell(folder, dyn, n, name=None):
     return c["pct_classified_at_t"], c["pct_classified_at_t_stderr"]
 
 
-r = {(a, dyn, n): cell(run / f"eval-{a}-{dyn}", dyn, n) for a in arms for dyn in (cv, sf) for n in (20, 40)}
+# (added after the runs, the rules unchanged: the committed folder holds the merged eval-DYN / one-DYN, methods by arm)
+per_arm = lambda kind, a, dyn, n: (cell(run / f"{kind}-{a}-{dyn}", dyn, n) if (run / f"{kind}-{a}-{dyn}").exists()
+                                   else cell(run / f"{kind}-{dyn}", dyn, n, a))
+r = {(a, dyn, n): per_arm("eval", a, dyn, n) for a in arms for dyn in (cv, sf) for n in (20, 40)}
 exit_ = {(dyn, n): cell(ref / f"eval-{dyn}", dyn, n, "attention_exit") for dyn in (cv, sf) for n in (20, 40)}
-lone = {(a, dyn): 800 * (1 - cell(run / f"one-{a}-{dyn}", dyn, 1)[0] / 100) for a in arms for dyn in (cv, sf)}
+lone = {(a, dyn): 800 * (1 - per_arm("one", a, dyn, 1)[0] / 100) for a in arms for dyn in (cv, sf)}
 print("% classified at 75 s (± s.e.), 120 episodes per cell, set 6811; lone targets missed of 800, set 6812")
 for dyn in (cv, sf):
     print(dyn)
