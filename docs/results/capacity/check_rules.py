@@ -41,3 +41,17 @@ for dyn in (cv, sf):
         f"{r[f'wide_ppo_s{s}', dyn, 40][0] - r[f'plain_s{s}', dyn, 40][0]:+.2f}" for s in (0, 1)))
 lead = all(dp[cv, n] >= 0.5 for n in (20, 40)) and all(dp[sf, n] >= -0.5 for n in (20, 40))
 print(f"PPO CAPACITY LEAD (2-seed mean >= +0.5 at 20 and 40 cv, >= -0.5 at 20 and 40 sf): {lead}")
+
+# run2.sh's rule (written before its runs): 4 layers against 2 in the same PPO stage
+merged = d / f"eval-{cv}" / "results.json"
+if (d / f"eval-wide4_ppo_s0-{cv}").exists() or (merged.exists() and "wide4_ppo_s0" in json.loads(merged.read_text())["methods"]):
+    r.update({(a, dyn, n): arm(a, dyn, n) for a in ("wide4_ppo_s0", "wide4_ppo_s1") for dyn in (cv, sf) for n in (20, 40)})
+    for dyn in (cv, sf):
+        print(dyn, " ".join(f"{a} " + " / ".join(f"{r[a, dyn, n][0]:.2f}" for n in (20, 40))
+                            for a in ("wide4_ppo_s0", "wide4_ppo_s1")))
+    d4 = {(dyn, n): sum(r[f"wide4_ppo_s{s}", dyn, n][0] - r[f"wide_ppo_s{s}", dyn, n][0] for s in (0, 1)) / 2
+          for dyn in (cv, sf) for n in (20, 40)}
+    for dyn in (cv, sf):
+        print(f"wide4_ppo - wide_ppo, 2-seed mean {dyn[:2]}: {d4[dyn, 20]:+.2f} / {d4[dyn, 40]:+.2f}")
+    lead = all(d4[cv, n] >= 0.5 for n in (20, 40)) and all(d4[sf, n] >= -0.5 for n in (20, 40))
+    print(f"DOSE LEAD (2-seed mean >= +0.5 at 20 and 40 cv, >= -0.5 at 20 and 40 sf): {lead}")
