@@ -76,3 +76,26 @@ def test_policy_file_with_layers_round_trips(tmp_path):
     assert back.network_config.mlp_layers == 1
     np.testing.assert_array_equal(np.asarray(back.params["mlp"]["layer0"]["out"]["w"][0]),
                                   np.asarray(params["mlp"]["layer0"]["out"]["w"]))
+
+
+def test_a_wide_policy_warm_starts_with_its_layers(tmp_path):
+    """init_from a run with layers copies them (fine-tuning keeps what they learned); a network
+    without them, or with another count, is refused with one line."""
+    config = nets.AttentionConfig(mlp_layers=2, mlp_width=8)
+    net = nets.make("attention", config)
+    params = net.init(jax.random.PRNGKey(6), P.obs_dim)
+    params["mlp"]["layer1"]["out"]["w"] = jnp.full((8, 64), 0.02)
+    run = tmp_path / "wide"
+    run.mkdir()
+    save_policy(run / files.POLICY_FILE, "attention", P.obs_dim, jax.tree_util.tree_map(lambda x: x[None], params),
+                config, env=P)
+    again = nets.AttentionConfig(mlp_layers=2, mlp_width=8, init_from=str(run))
+    init, apply = nets.make("attention", again)
+    started = warm_started(init, again)(jax.random.PRNGKey(0), P.obs_dim)
+    o = _obs(7)
+    np.testing.assert_allclose(np.asarray(apply(started, o.features, o.mask)[0]),
+                               np.asarray(net.apply(params, o.features, o.mask)[0]), atol=1e-6)
+    for layers, message in ((0, "has 2 residual layers"), (1, r"do not fit .*residual layers")):
+        other = nets.AttentionConfig(mlp_layers=layers, mlp_width=8, init_from=str(run))
+        with pytest.raises(ValueError, match=message):
+            warm_started(nets.make("attention", other).init, other)(jax.random.PRNGKey(0), P.obs_dim)

@@ -36,19 +36,24 @@ def warm_started(net_init, network_config):
     base = jax.tree_util.tree_map(lambda x: jnp.asarray(x[network_config.init_seed]), trained.params)
 
     copied = ("sab", "pma", "heads", "mates") if trained.network == "attention_team" else ("sab", "pma", "heads")
+    if "mlp" in base:  # a policy with residual layers (AttentionConfig.mlp_layers) brings them along
+        copied += ("mlp",)
 
     def init(key, obs_dim):
         params = net_init(key, obs_dim)
-        if set(copied) - set(params):
+        if "mates" in set(copied) - set(params):
             raise ValueError(f"network_config.init_from: {what} is a team policy; it starts a team network only "
                              f"(--network attention_team)")
+        if set(copied) - set(params):
+            raise ValueError(f"network_config.init_from: {what} has {len(base['mlp'])} residual layers "
+                             f"(AttentionConfig.mlp_layers); give this network as many (--net mlp_layers=...)")
         loaded = {k: base[k] for k in copied}
         if trained.network == "attention":
             loaded["sab"] = with_new_inputs(loaded["sab"], params["sab"]["q"]["w"].shape[0], what)
         shapes = lambda tree: jax.tree_util.tree_map(jnp.shape, tree)
         if shapes({k: params[k] for k in copied}) != shapes(loaded):
             raise ValueError(f"network_config.init_from: {what}'s parameters do not fit this network's config "
-                             f"(heads, widths)")
+                             f"(heads, widths, residual layers)")
         return dict(params, **loaded)
 
     return init
