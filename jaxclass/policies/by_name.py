@@ -155,13 +155,9 @@ def command_line_env(named: list[NamedPolicy], env_texts: list[str], observation
         given = any(t.startswith("num_classes=") for t in env_texts)
         env = with_observation_model(env, observation_model, env.num_classes if given else None)
     check_observation_files(env)
-    other = [p.name for p in named if p.env is not None and p.env.features != env.features]
+    other = [p for p in named if p.env is not None and p.env.features != env.features]
     if other:
-        raise ValueError(f"{', '.join(other)} read EnvParams.features={named_features(named, other[0])!r}, this run gives "
-                         f"{env.features!r} (the first policy's, or --env): evaluate policies of different feature "
+        raise ValueError(f"{', '.join(p.name for p in other)} read EnvParams.features={other[0].env.features!r}, this run "
+                         f"gives {env.features!r} (the first policy's, or --env): evaluate policies of different feature "
                          f"sets in separate runs and merge them (--merge)")
     return env, recorded is not None
-
-
-def named_features(named: list[NamedPolicy], name: str) -> str:
-    return next(p.env.features for p in named if p.name == name)

@@ -42,33 +42,27 @@ for dyn in (cv, sf):
 lead = all(dp[cv, n] >= 0.5 for n in (20, 40)) and all(dp[sf, n] >= -0.5 for n in (20, 40))
 print(f"PPO CAPACITY LEAD (2-seed mean >= +0.5 at 20 and 40 cv, >= -0.5 at 20 and 40 sf): {lead}")
 
-# run2.sh's rule (written before its runs): 4 layers against 2 in the same PPO stage
-merged = d / f"eval-{cv}" / "results.json"
-if (d / f"eval-wide4_ppo_s0-{cv}").exists() or (merged.exists() and "wide4_ppo_s0" in json.loads(merged.read_text())["methods"]):
-    r.update({(a, dyn, n): arm(a, dyn, n) for a in ("wide4_ppo_s0", "wide4_ppo_s1") for dyn in (cv, sf) for n in (20, 40)})
-    for dyn in (cv, sf):
-        print(dyn, " ".join(f"{a} " + " / ".join(f"{r[a, dyn, n][0]:.2f}" for n in (20, 40))
-                            for a in ("wide4_ppo_s0", "wide4_ppo_s1")))
-    d4 = {(dyn, n): sum(r[f"wide4_ppo_s{s}", dyn, n][0] - r[f"wide_ppo_s{s}", dyn, n][0] for s in (0, 1)) / 2
-          for dyn in (cv, sf) for n in (20, 40)}
-    for dyn in (cv, sf):
-        print(f"wide4_ppo - wide_ppo, 2-seed mean {dyn[:2]}: {d4[dyn, 20]:+.2f} / {d4[dyn, 40]:+.2f}")
-    lead = all(d4[cv, n] >= 0.5 for n in (20, 40)) and all(d4[sf, n] >= -0.5 for n in (20, 40))
-    print(f"DOSE LEAD (2-seed mean >= +0.5 at 20 and 40 cv, >= -0.5 at 20 and 40 sf): {lead}")
 
-# run3.sh's rule (written before its runs): the arena columns and 2 layers together, against 2 layers alone
-if (d / f"eval-wide_arena_ppo_s0-{cv}").exists() or (merged.exists() and "wide_arena_ppo_s0" in json.loads(
-        merged.read_text())["methods"]):
-    r.update({(a, dyn, n): arm(a, dyn, n) for a in ("wide_arena_ppo_s0", "wide_arena_ppo_s1") for dyn in (cv, sf)
-              for n in (20, 40)})
+def compare(arms, controls, label, rule):
+    """A later run's rule (written before its runs): the 2-seed mean of arms - controls, +0.5 at 20 and 40 cv, sf not
+    below -0.5; skipped while its results are absent."""
+    merged = d / f"eval-{cv}" / "results.json"
+    if not ((d / f"eval-{arms[0]}-{cv}").exists() or (merged.exists() and arms[0] in json.loads(merged.read_text())[
+            "methods"])):
+        return
+    r.update({(a, dyn, n): arm(a, dyn, n) for a in arms for dyn in (cv, sf) for n in (20, 40)})
     for dyn in (cv, sf):
-        print(dyn, " ".join(f"{a} " + " / ".join(f"{r[a, dyn, n][0]:.2f}" for n in (20, 40))
-                            for a in ("wide_arena_ppo_s0", "wide_arena_ppo_s1")))
-    dc = {(dyn, n): sum(r[f"wide_arena_ppo_s{s}", dyn, n][0] - r[f"wide_ppo_s{s}", dyn, n][0] for s in (0, 1)) / 2
-          for dyn in (cv, sf) for n in (20, 40)}
+        print(dyn, " ".join(f"{a} " + " / ".join(f"{r[a, dyn, n][0]:.2f}" for n in (20, 40)) for a in arms))
+    diff = {(dyn, n): sum(r[a, dyn, n][0] - r[c, dyn, n][0] for a, c in zip(arms, controls)) / 2
+            for dyn in (cv, sf) for n in (20, 40)}
     for dyn in (cv, sf):
-        both = [(r["wide_arena_ppo_s0", dyn, n][0] + r["wide_arena_ppo_s1", dyn, n][0]) / 2 for n in (20, 40)]
-        print(f"wide_arena_ppo - wide_ppo, 2-seed mean {dyn[:2]}: {dc[dyn, 20]:+.2f} / {dc[dyn, 40]:+.2f}; "
-              f"wide_arena_ppo mean {both[0]:.2f} / {both[1]:.2f}")
-    lead = all(dc[cv, n] >= 0.5 for n in (20, 40)) and all(dc[sf, n] >= -0.5 for n in (20, 40))
-    print(f"COMBINED LEAD (2-seed mean >= +0.5 at 20 and 40 cv, >= -0.5 at 20 and 40 sf): {lead}")
+        both = [(r[arms[0], dyn, n][0] + r[arms[1], dyn, n][0]) / 2 for n in (20, 40)]
+        print(f"{label}, 2-seed mean {dyn[:2]}: {diff[dyn, 20]:+.2f} / {diff[dyn, 40]:+.2f}; "
+              f"{arms[0][:-3]} mean {both[0]:.2f} / {both[1]:.2f}")
+    lead = all(diff[cv, n] >= 0.5 for n in (20, 40)) and all(diff[sf, n] >= -0.5 for n in (20, 40))
+    print(f"{rule} (2-seed mean >= +0.5 at 20 and 40 cv, >= -0.5 at 20 and 40 sf): {lead}")
+
+
+compare(("wide4_ppo_s0", "wide4_ppo_s1"), ("wide_ppo_s0", "wide_ppo_s1"), "wide4_ppo - wide_ppo", "DOSE LEAD")  # run2.sh
+compare(("wide_arena_ppo_s0", "wide_arena_ppo_s1"), ("wide_ppo_s0", "wide_ppo_s1"), "wide_arena_ppo - wide_ppo",
+        "COMBINED LEAD")  # run3.sh
