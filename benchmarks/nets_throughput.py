@@ -13,7 +13,10 @@
     `attention-vmap` (`jax.vmap` of the per-observation policy, hand-written backward passes for
     layer norm and attention only) and `attention-autodiff` (`jax.vmap`, autodiff throughout), and
     `attention-bf16`, the batched form with `AttentionConfig(matmul_dtype="bfloat16")` (bfloat16
-    inputs to its 64-wide products, float32 accumulation; an opt-in training setting).
+    inputs to its 64-wide products, float32 accumulation; an opt-in training setting);
+    `attention-mlp2`, the batched form with two residual layers of width 256 after the pooling
+    (`AttentionConfig(mlp_layers=2)`), beside `attention-mlp2-vmap`, the same network batched by
+    `jax.vmap` (how the learner ran it before the batched form had the layers).
     Writes `benchmarks/results/nets_throughput-<backend>.json`.
 """
 
@@ -35,6 +38,7 @@ from jaxclass.features import CLASSIFIED, NUM_FEATURES  # noqa: E402
 from jaxclass.ppo.batch_apply import batch_apply  # noqa: E402
 
 D_IN = NUM_FEATURES
+LAYERED = nets.AttentionConfig(mlp_layers=2, mlp_width=256)  # the residual layers after the pooling (issue 28)
 
 
 def _flops(compiled) -> float:
@@ -106,9 +110,11 @@ def make(name: str):
     """(init, apply) of a network, or of the attention policy in an earlier form (module docstring)."""
     if name == "attention-bf16":
         return nets.make("attention", nets.AttentionConfig(matmul_dtype="bfloat16"))
-    if name not in ("attention-vmap", "attention-autodiff"):
+    if name == "attention-mlp2":
+        return nets.make("attention", LAYERED)
+    if name not in ("attention-vmap", "attention-autodiff", "attention-mlp2-vmap"):
         return nets.make(name)
-    init, apply = nets.make("attention")
+    init, apply = nets.make("attention", LAYERED if name == "attention-mlp2-vmap" else nets.AttentionConfig())
     if name == "attention-autodiff":
         return init, with_autodiff_formulas(apply)
     return init, lambda *args: apply(*args)  # a plain function, no apply_batched: batched by jax.vmap
@@ -154,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     if "attention" in names:
         i = names.index("attention") + 1
-        names[i:i] = ["attention-bf16", "attention-vmap", "attention-autodiff"]
+        names[i:i] = ["attention-bf16", "attention-vmap", "attention-autodiff", "attention-mlp2", "attention-mlp2-vmap"]
     for name in names:
         init, apply = make(name)
         params = init(jax.random.PRNGKey(0), D_IN)

@@ -27,9 +27,11 @@ def _draw(config, b, m, key=jax.random.PRNGKey(0)):
     def setup(key):  # one compile for all the draws
         k0, k1, k2, k3, k4 = jax.random.split(key, 5)
         params = init(k0, NUM_FEATURES)
-        leaves, tree = jax.tree.flatten(params)
-        params = jax.tree.unflatten(tree, [x + 0.3 * jax.random.normal(k, x.shape)
-                                           for x, k in zip(leaves, jax.random.split(k1, len(leaves)))])
+        leaves, tree = jax.tree_util.tree_flatten_with_path(params)
+        # the residual layers after the pooling get a smaller move: at 0.3 they drive every log-std to a bound
+        params = jax.tree.unflatten(tree, [x + (0.05 if "mlp" in jax.tree_util.keystr(path) else 0.3)
+                                           * jax.random.normal(k, x.shape)
+                                           for (path, x), k in zip(leaves, jax.random.split(k1, len(leaves)))])
         features = 2.0 * jax.random.normal(k2, (b, m, NUM_FEATURES))
         mask = jax.random.uniform(k3, (b, m)) < 0.6
         mask = mask.at[0].set(False).at[1].set(True).at[2].set(jnp.arange(m) == 0)  # none, all, one real
@@ -50,19 +52,21 @@ def _outputs_and_grad(fn, params, features, mask, cts):
 
 
 CONFIG = nets.AttentionConfig(num_heads=4, head_dim=16, log_std_min=-1.0, log_std_max=0.5)  # default sizes
+# with residual layers after the pooling (issue 28); _draw perturbs their zero-initialised W_out too
+LAYERED = dataclasses.replace(CONFIG, mlp_layers=2, mlp_width=32)
 
 
-@pytest.fixture(scope="module")
-def reference():
+@pytest.fixture(scope="module", params=[CONFIG, LAYERED], ids=["paper", "mlp_layers"])
+def reference(request):
     """Draws for 9 observations of 6 targets, and the float32 reference on them: outputs and
     gradient of vmap of the per-observation policy with autodiff of the plain formulas."""
-    draws = _draw(CONFIG, 9, 6)
-    return draws, _outputs_and_grad(jax.vmap(_plain_apply(CONFIG), in_axes=(None, 0, 0)), *draws)
+    draws = _draw(request.param, 9, 6)
+    return request.param, draws, _outputs_and_grad(jax.vmap(_plain_apply(request.param), in_axes=(None, 0, 0)), *draws)
 
 
 def test_batched_values_and_gradients_match_vmap_of_autodiff(reference):
-    draws, (want_out, want) = reference
-    got_out, got = _outputs_and_grad(nets.make("attention", CONFIG).apply_batched, *draws)
+    config, draws, (want_out, want) = reference
+    got_out, got = _outputs_and_grad(nets.make("attention", config).apply_batched, *draws)
     for g, w in zip(got_out, want_out):
         np.testing.assert_allclose(g, w, rtol=1e-5, atol=1e-5)
     # some log-stds must be clipped, some not, so both branches of the clip gradient are checked

@@ -43,9 +43,11 @@ def test_warm_start_with_layers_acts_as_the_shipped_policy():
                            np.asarray(apply(params, o.features, o.mask)[0]), atol=1e-4)
 
 
-def test_layers_batch_by_vmap_and_agree():
+def test_layers_batched_form_agrees_with_apply():
+    """The learner's batched form (hand-written backward pass) has the layers: its output equals the
+    per-observation policy's (gradients: tests/test_attention_batched.py)."""
     net = nets.make("attention", nets.AttentionConfig(mlp_layers=1, mlp_width=16))
-    assert net.apply_batched is None and nets.make("attention").apply_batched is not None
+    assert net.apply_batched is not None
     params = net.init(jax.random.PRNGKey(1), P.obs_dim)
     params["mlp"]["layer0"]["out"]["w"] = 0.1 * jax.random.normal(jax.random.PRNGKey(2), (16, 64))
     obs = [_obs(s) for s in range(3)]

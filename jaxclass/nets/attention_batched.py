@@ -1,7 +1,8 @@
 """The attention policy (paper eqs. 3-4) over a whole batch, with one hand-written backward pass.
 
 `attention_batch(params, features (B, M, d_in), mask (B, M), num_heads, log_std_min,
-log_std_max) -> (mean (B, 3), log_std (B, 3), value (B,))` computes exactly what
+log_std_max) -> (mean (B, 3), log_std (B, 3), value (B,))` (with the residual layers after the
+pooling when `params` has them, `AttentionConfig.mlp_layers`) computes exactly what
 `jax.vmap` of the per-observation `apply` computes (tests compare values and gradients, fully
 masked observations included), but as one function of the batch: the Q, K and V projections
 are one matrix product, the three heads another, and the backward pass is written out layer by
@@ -12,10 +13,11 @@ step 1.4-1.5x faster on one core of a 2-core CPU, 1.7x over plain autodiff (docs
 learner uses it through `Network.apply_batched` (`jaxclass.ppo.batch_apply`).
 
 `matmul_dtype="bfloat16"` (`AttentionConfig.matmul_dtype`, opt-in) rounds the inputs of the
-64-wide products (the two residual layers, PMA's key/value projection, their input-cotangent
-products and weight gradients) to bfloat16 and accumulates in float32 (AMX/AVX-512-BF16 CPUs and
-GPUs run these at about twice the float32 rate); the 9-wide input projection, the per-head
-attention products, the heads, softmaxes and layer norms stay float32.
+64-wide products (the two residual blocks, PMA's key/value projection, the `mlp_layers` residual
+layers after the pooling, their input-cotangent products and weight gradients) to bfloat16 and
+accumulates in float32 (AMX/AVX-512-BF16 CPUs and GPUs run these at about twice the float32
+rate); the 9-wide input projection, the per-head attention products, the heads, softmaxes and
+layer norms stay float32.
 
 The gradient of the clipped log-std is passed where the raw value lies inside
 [log_std_min, log_std_max] (autodiff of `jnp.clip` gives 1/2 exactly at a bound, a set of
@@ -95,11 +97,19 @@ def _forward(params, features, mask, num_heads, log_std_min, log_std_max, dtype)
     k2, v2 = kv[..., :d].reshape(b, m, num_heads, dh), kv[..., d:].reshape(b, m, num_heads, dh)
     w2 = masked_softmax(jnp.einsum("he,bkhe->bhk", qs, k2) * s, mask[:, None, :])
     e2, block2 = _ln_res_ln(pma["out"], dtype, (seed[None] + jnp.einsum("bhk,bkhe->bhe", w2, v2)).reshape(b, d))
+    # residual layers (AttentionConfig.mlp_layers): e <- e + F(relu(F(e; W_in)); W_out)
+    e, layers = e2, []
+    for i in range(len(params.get("mlp", {}))):
+        layer = params["mlp"][f"layer{i}"]
+        z = _mm(e, layer["in"]["w"], dtype) + layer["in"]["b"]
+        h = jax.nn.relu(z)
+        layers.append((e, z, h))
+        e = e + _mm(h, layer["out"]["w"], dtype) + layer["out"]["b"]
     # heads: mean, log-std, value in one product
     w_h = jnp.concatenate([heads["mean"]["w"], heads["log_std"]["w"], heads["value"]["w"]], axis=1)
-    out = e2 @ w_h + jnp.concatenate([heads["mean"]["b"], heads["log_std"]["b"], heads["value"]["b"]])
+    out = e @ w_h + jnp.concatenate([heads["mean"]["b"], heads["log_std"]["b"], heads["value"]["b"]])
     ls_raw = out[:, 3:6]
-    saved = (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw, w_kv, w_h)
+    saved = (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, tuple(layers), e, ls_raw, w_kv, w_h)
     return (out[:, :3], jnp.clip(ls_raw, log_std_min, log_std_max), out[:, 6]), saved
 
 
@@ -120,7 +130,7 @@ def _fwd(params, features, mask, num_heads, log_std_min, log_std_max, matmul_dty
 
 
 def _bwd(num_heads, log_std_min, log_std_max, dtype, res, cotangents):
-    params, (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, e2, ls_raw, w_kv, w_h) = res
+    params, (features, mask, q, k, v, w1, block1, e1, qs, k2, v2, w2, block2, layers, e_top, ls_raw, w_kv, w_h) = res
     d_mean, d_log_std, d_value = cotangents
     b, m, _ = features.shape
     sab, pma = params["sab"], params["pma"]
@@ -130,11 +140,19 @@ def _bwd(num_heads, log_std_min, log_std_max, dtype, res, cotangents):
     # heads
     d_ls = jnp.where((ls_raw >= log_std_min) & (ls_raw <= log_std_max), d_log_std, 0.0)
     d_out = jnp.concatenate([d_mean, d_ls, d_value[:, None]], axis=1)  # (B, 7)
-    dw_h, db_h = e2.T @ d_out, jnp.sum(d_out, axis=0)
+    dw_h, db_h = e_top.T @ d_out, jnp.sum(d_out, axis=0)
     g_heads = {name: {"w": dw_h[:, sl], "b": db_h[sl]}
                for name, sl in (("mean", slice(0, 3)), ("log_std", slice(3, 6)), ("value", slice(6, 7)))}
+    # residual layers, last first: de is the cotangent of the layer's output (and, by the skip, of its input)
+    de, g_mlp = d_out @ w_h.T, {}
+    for i in reversed(range(len(layers))):
+        layer, (e_in, z, h) = params["mlp"][f"layer{i}"], layers[i]
+        dz = jnp.where(z > 0, _mm(de, layer["out"]["w"].T, dtype), 0.0)
+        g_mlp[f"layer{i}"] = {"in": {"w": _weight_grad(e_in, dz, dtype), "b": _sum_lead(dz)},
+                              "out": {"w": _weight_grad(h, de, dtype), "b": _sum_lead(de)}}
+        de = de + _mm(dz, layer["in"]["w"].T, dtype)
     # PMA
-    g_pma_out, dp = _ln_res_ln_bwd(pma["out"], block2, d_out @ w_h.T, dtype)
+    g_pma_out, dp = _ln_res_ln_bwd(pma["out"], block2, de, dtype)
     dp = dp.reshape(b, num_heads, dh)
     dl2 = masked_softmax_bwd(jnp.einsum("bhe,bkhe->bhk", dp, v2), w2, s)
     dv2 = jnp.einsum("bhk,bhe->bkhe", w2, dp)
@@ -158,7 +176,10 @@ def _bwd(num_heads, log_std_min, log_std_max, dtype, res, cotangents):
     g_sab = {name: {"w": dw_qkv[:, i * d:(i + 1) * d], "b": db_qkv[i * d:(i + 1) * d]}
              for i, name in enumerate("qkv")}
     g_sab["out"] = g_sab_out
-    return {"sab": g_sab, "pma": g_pma, "heads": g_heads}, jnp.zeros_like(features), None
+    grads = {"sab": g_sab, "pma": g_pma, "heads": g_heads}
+    if layers:
+        grads["mlp"] = g_mlp
+    return grads, jnp.zeros_like(features), None
 
 
 attention_batch.defvjp(_fwd, _bwd)

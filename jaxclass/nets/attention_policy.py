@@ -46,8 +46,8 @@ class AttentionConfig:
     init_seed: int = 0
     # residual layers between the pooling and the heads, e <- e + F(relu(F(e; W_in)); W_out), each
     # `mlp_width` wide; W_out starts at zero, so a warm start acts exactly as the policy it copies
-    # and the layers add capacity from there (issue 28). 0 = the paper's network. With layers, the
-    # learner batches `apply` by jax.vmap (the hand-written batched backward pass has none).
+    # and the layers add capacity from there (issue 28). 0 = the paper's network. The learner's
+    # batched form (hand-written backward pass, nets/attention_batched.py) has them too.
     mlp_layers: int = 0
     mlp_width: int = 256
 
@@ -115,4 +115,4 @@ def make_attention(config: AttentionConfig):
         return attention_batch(params, features, mask, config.num_heads, config.log_std_min, config.log_std_max,
                                config.matmul_dtype)
 
-    return Network(init, apply, apply_batched=None if config.mlp_layers else batched)
+    return Network(init, apply, apply_batched=batched)
