@@ -15,6 +15,8 @@ def cells(dyn, one=False):
     sub = f"{'one-' if one else ''}{dyn}"
     path = d / f"eval-{sub}" if (d / f"eval-{sub}").exists() else d / sub
     m = json.loads((path / "results.json").read_text())["methods"]
+    if not one:  # attention at 5 / 10 targets only: its own part (run.sh's merge joins equal target counts)
+        m.update(json.loads((d / f"ref1-{dyn}" / "results.json").read_text())["methods"])
     return {name: {int(n): c["pct_classified_at_t"] for n, c in m[name][dyn].items()} for name in m}
 
 

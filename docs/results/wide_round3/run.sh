@@ -45,9 +45,11 @@ case "$1" in
     evalpart $2 $RUN/wide_r3_s$2 wide$2
     if [ "$2" = 0 ]; then evalpart 0 attention_exit ref0; evalpart 0 $R3/r3_140_s1 ref2
     else evalpart 1 attention ref1 5,10; evalpart 1 $R3/r3_140_s0 ref3; fi ;;
-  merge)
+  merge)  # 15:16: --merge joins results of the same target counts only, so attention's 5/10 part (ref1-DYN) stays
+          # apart and check_rules.py reads it from there; the lone-target parts all merge
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
-      P=$(ls -d $RUN/{wide0,wide1,ref0,ref1,ref2,ref3}-$S 2>/dev/null | paste -sd,)
+      case $S in one-*) PARTS="wide0 wide1 ref0 ref1 ref2 ref3" ;; *) PARTS="wide0 wide1 ref0 ref2 ref3" ;; esac
+      P=$(for X in $PARTS; do echo $RUN/$X-$S; done | paste -sd,)
       python -m jaxclass.evaluate --merge $P --out $RUN/eval-$S
     done ;;
 esac
