@@ -9,6 +9,8 @@
 # dynamics; AND (e) pooled over the three sets it has been measured on (6811, 6813, 6815: 360 episodes per cell,
 # the mean of the three sets' differences) it is >= attention_exit + 1 at 20 AND 40 cv. Otherwise attention_exit stays.
 # Fresh set: seed 6815, 120 episodes per cell, 5/10/20/40 targets, both dynamics; lone targets seed 6816, 800.
+# 2026-12-23 15:40: attention_exit here is the weights shipped before this run's result (kept in
+# docs/results/round3_confirm/previous_attention_exit/); round3_confirm's rule replaced them by r3_140_s0 / s1
 cd /work/main && source /work/venv/bin/activate
 RUN=/work/runs/round3_confirm
 mkdir -p $RUN

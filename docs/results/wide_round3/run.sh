@@ -17,6 +17,8 @@
 # than 1.5 below `attention` at 5 / 10 targets under either dynamics, (d) each seed misses at most 4 of 800 lone
 # targets under each dynamics. Otherwise attention_exit stays. check_rules.py applies it.
 # Reported beside it, no rule: r3_140_s0 / s1 on the same episodes (what the layers + stage add over round 3).
+# 2026-12-23 15:40: attention_exit here is the weights shipped before this run's result (kept in
+# docs/results/round3_confirm/previous_attention_exit/); round3_confirm's rule replaced them by r3_140_s0 / s1
 cd /work/main && source /work/venv/bin/activate
 RUN=/work/runs/wide_round3
 mkdir -p $RUN
