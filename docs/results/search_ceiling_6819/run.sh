@@ -32,3 +32,9 @@ part1() {
     --search perturb_space=raw --out $OUT/s32_h24 > $OUT/s32_h24.log 2>&1
 }
 part0 & part1 & wait
+# Added 2026-12-23 18:57 UTC, after the start and before any result existed (only progress bars seen): the cheap
+# search took 5 min for its 20-target cell alone, so the 32 x 24 search (8x) would need about 1.5 h for both cells,
+# past this session. It was stopped and runs its 20-target cell only:
+#   taskset -c 1 python -m jaxclass.evaluate --policy search $COMMON --targets 20 --search samples=32 ...
+# (the later --targets overrides COMMON's). Rule (3) is then judged at 20 targets only: failing there decides it;
+# passing there leaves it open.
