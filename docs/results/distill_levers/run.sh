@@ -63,6 +63,6 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
-# Ran (2026-12-23 20:48-22:17 UTC, second session): `run.sh lr 1` and `run.sh mlp2 0` resumed the committed partials;
+# Ran (2026-12-23 20:48-21:52 UTC, second session): `run.sh lr 1` and `run.sh mlp2 0` resumed the committed partials;
 # the eval was evalpart's same commands run one part at a time (/tmp/part.sh: part0 on core 1 as soon as lr's stage was
 # done, part1 on core 0 after mlp2's), then the same four merges. Verdict in rules_output.txt (check_rules.py).

@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28, written 2026-12-23 22:20 UTC, after distill_levers' verdict (rules_output.txt there: neither arm a lead)
+# Issue 28, written 2026-12-23 21:55 UTC (committed 21:56), after distill_levers' verdict (rules_output.txt there: neither arm a lead)
 # and before this set exists anywhere. mlp2_s0_140 (two residual layers inside round 4 seed 0, then the stage) was
 # +1.17 at 20 cv over its paired control r4_140_s0 but -0.54 at 40 and -1.9 / -1.4 sf on set 6820: not a lead. Is
 # the 20-target gain real? A fresh set only at the bar's counts, twice the episodes: seed 6822, 240 per cell, 20 / 40

@@ -1,5 +1,5 @@
 #!/bin/bash
-# 2026-12-23 22:00-22:20: label_noise.py's beta of the control's round (round4_s0) and the two arms' rounds (before their
+# 2026-12-23 21:35-21:55: label_noise.py's beta of the control's round (round4_s0) and the two arms' rounds (before their
 # stages), one AMD EPYC core beside an evaluation on the other; a diagnostic, no rule. All three from today's
 # attention_exit seed 0 at the same states (seed 0): the labels are the same in each run (labels_N.npz: the same deltas and gains, each with its own student shift dmu);
 # tables.txt is the three printed tables, in this order.
