@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28, written 2026-12-23 22:07 UTC, before this run starts and before its evaluation set exists anywhere.
+# Issue 28, written 2026-12-23 22:01 UTC, before this run starts and before its evaluation set exists anywhere.
 # Why: in docs/results/distill_levers/ a distillation lr of 3e-5 (for the recipe's 1e-4) moved the student's mean a
 # third as far as the control's round and learned none of the teacher's signal (label_noise beta -0.06 / +0.06 at
 # 20 / 40 targets against the control's 0.24 / 0.29; distill_levers/label_noise/tables.txt), and classified -0.08 /
