@@ -45,8 +45,17 @@ evalpart() {  # CORE POLICIES PART
       --dynamics $D --out $RUN/$3-$D > $RUN/$3-$D.log 2>&1
   done
 }
+# Added 2026-12-23 22:03 UTC, before any result of lr3e4_s0 exists (its first chunk still running): its second seed
+# runs now on the other core, so that a lead is not a session late. lr3e4_s1 is round 4 SEED 1's recipe (start
+# attention_exit seed 1, training seeds 1006 / 1008) with the same one factor; its control is docs/results/round4/
+# r4_140_s1. The LEAD rule above is decided on seed 0 alone, as written. If seed 0 is a lead, seed 1 is its second
+# seed and the ship rule (docs/results/ship_rule.py, the two seeds' mean against attention_exit) is applied on a
+# FURTHER fresh set, seed 6825 (120/cell) / lone 6826 (800), not on 6823 / 6824. If seed 0 is not a lead, seed 1 is
+# reported beside its own control on 6823 / 6824, with no rule.
 case "$1" in
   lr)    round lr3e4_s0 $2 --distill-learning-rate 3e-4 && stage lr3e4_s0 $2 ;;  # CORE (the later flag wins)
+  lr1)   round lr3e4_s1 $2 --distill-learning-rate 3e-4 --net init_seed=1 --seed 1006 \
+           && stage lr3e4_s1 $2 --seed 1008 ;;  # CORE: round 4 seed 1's recipe (start seed 1, seeds 1006 / 1008)
   eval)  # after the stage
     evalpart 0 $RUN/lr3e4_s0_140,$R4/r4_140_s0 part0 &
     evalpart 1 attention_exit part1 &
