@@ -58,7 +58,7 @@ case "$1" in
            && stage lr3e4_s1 $2 --seed 1008 ;;  # CORE: round 4 seed 1's recipe (start seed 1, seeds 1006 / 1008)
   eval)  # after the stage
     evalpart 0 $RUN/lr3e4_s0_140,$R4/r4_140_s0 part0 &
-    evalpart 1 attention_exit part1 &
+    evalpart 1 $RUN/lr3e4_s1_140,$R4/r4_140_s1,attention_exit part1 &  # seed 1 and its control (22:03 addition)
     wait
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S

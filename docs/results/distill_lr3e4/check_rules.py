@@ -1,0 +1,25 @@
+"""run.sh's LEAD rule applied to its results (written 2026-12-23, before the results existed): python check_rules.py
+[DIR], DIR holding eval-{constant_velocity,social_forces} and eval-one-{...} as run.sh writes them (or as committed
+here). Seed 0 (lr3e4_s0_140) is a lead iff it classifies >= +1.0 more than r4_140_s0 at 20 AND 40 constant-velocity
+targets and misses at most 4 of 800 lone targets under each dynamics. Seed 1 is printed beside its own control
+(r4_140_s1) with no rule; a lead's ship rule is applied on the further set 6825 / 6826, not here."""
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from ship_rule import CV, SF, cells  # noqa: E402
+
+d = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).resolve().parent)
+r = {dyn: cells(d, dyn) for dyn in (CV, SF)}
+missed = {dyn: {m: round((100 - c[1]) * 8) for m, c in cells(d, dyn, one=True).items()} for dyn in (CV, SF)}
+for dyn in (CV, SF):
+    print(dyn)
+    for name, c in r[dyn].items():
+        print(f"  {name:16s}", " / ".join(f"{c[n]:.2f}" for n in sorted(c)), f"  lone {missed[dyn][name]} of 800 missed")
+for arm, control in (("lr3e4_s0_140", "r4_140_s0"), ("lr3e4_s1_140", "r4_140_s1")):
+    gain = {(dyn, n): r[dyn][arm][n] - r[dyn][control][n] for dyn in (CV, SF) for n in (20, 40)}
+    lone = all(missed[dyn][arm] <= 4 for dyn in (CV, SF))
+    verdict = ("LEAD" if all(gain[CV, n] >= 1.0 for n in (20, 40)) and lone else "not a lead") \
+        if arm.endswith("s0_140") else "no rule (seed 1, beside)"
+    print(f"{arm} - {control}: " + ", ".join(f"{dyn[:2]} {n} {v:+.2f}" for (dyn, n), v in gain.items())
+          + f"; lone missed cv {missed[CV][arm]} sf {missed[SF][arm]} -> {verdict}")
