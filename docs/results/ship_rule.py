@@ -22,6 +22,20 @@ def cells(d: Path, dyn: str, one: bool = False, extra: tuple = ()) -> dict:
     return {name: {int(n): c["pct_classified_at_t"] for n, c in m[name][dyn].items()} for name in m}
 
 
+def table(d: Path):
+    """Print every method's cells (and lone targets missed of 800) under both dynamics; return (r, missed):
+    r[dyn][method][targets] % classified at 75 s, missed[dyn][method] lone targets missed. For the lead rules of
+    distill_levers / distill_lr3e4, which compare single seeds with their paired controls."""
+    r = {dyn: cells(d, dyn) for dyn in (CV, SF)}
+    missed = {dyn: {m: round((100 - c[1]) * 8) for m, c in cells(d, dyn, one=True).items()} for dyn in (CV, SF)}
+    for dyn in (CV, SF):
+        print(dyn)
+        for name, c in r[dyn].items():
+            print(f"  {name:16s}", " / ".join(f"{c[n]:.2f}" for n in sorted(c)),
+                  f"  lone {missed[dyn][name]} of 800 missed")
+    return r, missed
+
+
 def apply(d: Path, seeds: tuple, extra: tuple = ()):
     """Print the table and the rule's four terms; return (r, passed): r[dyn][method][targets], MEAN included."""
     r = {dyn: cells(d, dyn, extra=extra) for dyn in (CV, SF)}

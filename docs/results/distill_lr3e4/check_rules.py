@@ -7,15 +7,10 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-from ship_rule import CV, SF, cells  # noqa: E402
+from ship_rule import CV, SF, table  # noqa: E402
 
 d = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).resolve().parent)
-r = {dyn: cells(d, dyn) for dyn in (CV, SF)}
-missed = {dyn: {m: round((100 - c[1]) * 8) for m, c in cells(d, dyn, one=True).items()} for dyn in (CV, SF)}
-for dyn in (CV, SF):
-    print(dyn)
-    for name, c in r[dyn].items():
-        print(f"  {name:16s}", " / ".join(f"{c[n]:.2f}" for n in sorted(c)), f"  lone {missed[dyn][name]} of 800 missed")
+r, missed = table(d)
 for arm, control in (("lr3e4_s0_140", "r4_140_s0"), ("lr3e4_s1_140", "r4_140_s1")):
     gain = {(dyn, n): r[dyn][arm][n] - r[dyn][control][n] for dyn in (CV, SF) for n in (20, 40)}
     lone = all(missed[dyn][arm] <= 4 for dyn in (CV, SF))
