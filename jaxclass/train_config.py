@@ -127,6 +127,7 @@ def _flat_names() -> dict:
                  distill_steps=("distill", "steps"), distill_learning_rate=("distill", "learning_rate"),
                  teacher_setting=("distill", "teacher_settings"), teacher_prior=("distill", "teacher_prior"),
                  label_weight=("distill", "label_weight"), weight_average=("distill", "weight_average"),
+                 value_grad=("distill", "value_grad"),
                  seed=("run", "seed"), num_seeds=("run", "num_seeds"), randomize_beliefs=("env", "randomize_beliefs"))
     return names
 

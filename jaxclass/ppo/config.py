@@ -141,9 +141,15 @@ class DistillConfig:
     # 0 (off) or in (0, 1). On, the averaged parameters are what the PPO phases start from (and ship); the
     # live student still flies and learns as without it (docs/search.md, "Averaging the student's weights")
     weight_average: float = 0.0
+    # where the value loss's gradient goes: "all" (the shared trunk and the value head, as PPO) or "head" (the value
+    # head only, the trunk's features stopped for it): the heads share one trunk, so with "all" the critic's error
+    # moves the mean too, beside the imitation (docs/search.md, "Which term of the loss moves the mean")
+    value_grad: str = "all"
 
     def __post_init__(self):
         check_int(self, "steps", 0, 10**13)
+        if self.value_grad not in ("all", "head"):
+            raise ValueError(f"DistillConfig.value_grad must be 'all' or 'head' (--value-grad), got {self.value_grad!r}")
         check_float(self, "weight_average", 0.0, 1.0, open_hi=True)  # 0: off
         if self.label_weight not in ("uniform", "search_gain"):
             raise ValueError(f"DistillConfig.label_weight must be 'uniform' or 'search_gain' (--label-weight), "

@@ -19,7 +19,8 @@ gain there (its best plan's score minus its prior's; `teacher_weight`), normalis
 minibatch and capped at `GAIN_WEIGHT_CAP`: the states where the search found most teach most, and those
 where its choice was only the luckiest of near-equal draws little. The NLL term teaches
 the std the size of the imitation error, so PPO starts exploring on the scale of what is left to
-learn; the value term gives PPO a critic that is already warm.
+learn; the value term gives PPO a critic that is already warm. The heads share one trunk, so the value term moves
+the mean too; `DistillConfig.value_grad="head"` sends its gradient to the value head alone.
 
 With `DistillConfig.weight_average` = d > 0 the state also carries a Polyak average of the student's
 parameters, avg <- d avg + (1 - d) params after every update (starting at the stage's initial
@@ -95,9 +96,23 @@ def label_weights(weight: jax.Array) -> jax.Array:
     return jnp.minimum(w / jnp.where(total > 0.0, total, 1.0), GAIN_WEIGHT_CAP)  # total 0: w is all 0
 
 
-def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float):
-    """The loss of the module docstring; `batch["weight"]` (optional, (B,)) weighs the imitation term."""
+def value_head_only(params: dict) -> dict:
+    """`params` with every leaf but the value head's behind `stop_gradient`: a loss on the value computed from these
+    trains the value head alone (`DistillConfig.value_grad="head"`). The heads must be `params["heads"]` with a
+    "value" entry (every network of `jaxclass.nets`, `heads.init_heads`)."""
+    if not isinstance(params, dict) or "value" not in params.get("heads", {}):
+        raise ValueError("DistillConfig.value_grad='head' needs the network's parameters to hold params['heads']"
+                         "['value'] (jaxclass.nets.heads); this network's do not")
+    stopped = jax.tree_util.tree_map(jax.lax.stop_gradient, params)
+    return {**stopped, "heads": {**stopped["heads"], "value": params["heads"]["value"]}}
+
+
+def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float, value_grad: str = "all"):
+    """The loss of the module docstring; `batch["weight"]` (optional, (B,)) weighs the imitation term; `value_grad`
+    "head": the value term trains the value head only (a second pass of the trunk, its features stopped)."""
     mean, log_std, value = batch_apply(apply)(params, batch["features"], batch["mask"])
+    if value_grad == "head":
+        value = batch_apply(apply)(value_head_only(params), batch["features"], batch["mask"])[2]
     sq = jnp.sum(jnp.square(mean - batch["label"]), axis=-1)
     bc = jnp.mean(sq * label_weights(batch["weight"])) if "weight" in batch else jnp.mean(sq)
     nll = -jnp.mean(dist.log_prob(batch["label"], jax.lax.stop_gradient(mean), log_std))
@@ -190,7 +205,7 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
         if teacher_weight is not None:
             batch["weight"] = flat(traj["weight"])
         key, k_epochs = jax.random.split(key)
-        loss = lambda p, b: distill_loss(p, apply, b, config.vf_coef, config.vf_clip)
+        loss = lambda p, b: distill_loss(p, apply, b, config.vf_coef, config.vf_clip, distill.value_grad)
         (params, opt_state), aux = minibatch_epochs(local_key(k_epochs, axis_name), ds.params, ds.opt_state, batch,
                                                     loss, optimizer, config, axis_name, num_shards)
         metrics = jax.tree_util.tree_map(jnp.mean, pmean(aux, axis_name))
