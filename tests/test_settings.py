@@ -96,7 +96,7 @@ def test_train_config_is_one_tree_of_settings_round_trip():
     assert d["env"]["dynamics"] == "goal_walkers" and d["network"]["config"]["num_heads"] == 2
     assert d["distill"] == {"teacher": "single_target", "steps": 3_000_000, "learning_rate": 1e-3, "teacher_settings": [],
                             "teacher_prior": "shipped", "label_weight": "uniform",
-                            "weight_average": 0.0}
+                            "weight_average": 0.0, "value_grad": "all"}
     assert "network" not in d["ppo"] and "seed" not in d["ppo"] and "teacher" not in d["ppo"]  # the learner only
     back = TrainConfig.from_dict(d)
     assert back == config and hash(back) == hash(config)
@@ -202,7 +202,8 @@ def test_files_of_todays_format_still_load():
     flat = {name: tree[branch][field] for name, (branch, field) in FLAT_NAMES.items()}
     # fields added since keep their defaults
     assert dict(flat, env=tree["env"]) == dict(raw, teacher_setting=[], teacher_prior="shipped", label_weight="uniform",
-                                         weight_average=0.0, last_chunk="exact", env=dict(raw["env"], features="paper"),
+                                         weight_average=0.0, value_grad="all", last_chunk="exact",
+                                         env=dict(raw["env"], features="paper"),
                                          network_config=dict(raw["network_config"], mlp_layers=0, mlp_width=256))
     assert TrainConfig.from_dict(tree) == config
     from jaxclass.train.cli import saved_run_config
