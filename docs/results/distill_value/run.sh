@@ -1,5 +1,5 @@
 #!/bin/bash
-# Issue 28, written 2026-12-23 22:52 UTC, before these runs start and before their evaluation set exists anywhere
+# Issue 28, written 2026-12-23 22:45 UTC, before these runs start and before their evaluation set exists anywhere
 # (for the next session: the cores are held by distill_lr3e4 now).
 # Why: scripts/loss_pulls.py (docs/results/loss_pulls/) at today's attention_exit seed 0: on the shared trunk the
 # value term's gradient (0.05 x value loss) is as large as the imitation's at 20 targets and three times it at 40
