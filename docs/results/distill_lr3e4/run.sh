@@ -64,3 +64,8 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
+# State at the end of 2026-12-23's session (added 23:31 UTC, no result looked at): lr3e4_s0's round and stage done
+# and committed here (lr3e4_s0/, lr3e4_s0_140/ if the stage finished in time); lr3e4_s1 stopped at 40 of 65 updates,
+# its checkpoint in partial_lr3e4_s1/ (`run.sh lr1 1` resumes it exactly, then its stage). In a fresh checkout
+# without /work/runs, copy the committed folders first: mkdir -p $RUN && cp -r $HERE/lr3e4_s0_140 $RUN/ (the eval
+# reads $RUN/...; a policy folder's policy.npz + config.json are what evaluate needs).
