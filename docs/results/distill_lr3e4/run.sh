@@ -69,3 +69,13 @@ esac
 # its checkpoint in partial_lr3e4_s1/ (`run.sh lr1 1` resumes it exactly, then its stage). In a fresh checkout
 # without /work/runs, copy the committed folders first: mkdir -p $RUN && cp -r $HERE/lr3e4_s0_140 $RUN/ (the eval
 # reads $RUN/...; a policy folder's policy.npz + config.json are what evaluate needs).
+# Added 2026-12-24 00:44 UTC, lr3e4_s1's stage done, no evaluation yet: core 0 now holds distill_value's vhead round,
+# so `eval` ran as its parts one after the other on core 1 (`run.sh evalseq`: part0 then part1, the same commands
+# and episodes as `eval`, then the same four merges).
+if [ "$1" = evalseq ]; then
+  evalpart 1 $RUN/lr3e4_s0_140,$R4/r4_140_s0 part0
+  evalpart 1 $RUN/lr3e4_s1_140,$R4/r4_140_s1,attention_exit part1
+  for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
+    python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
+  done
+fi
