@@ -66,13 +66,14 @@ esac
 # Added 2026-12-24 01:03 UTC, before any arm's round has finished (vhead_s0 at 50 of 65 updates on core 0, vf0_s0
 # started at 01:01 on core 1): the two rounds end an hour apart, so `eval` runs as `evalsplit`: part0 (vhead_s0_140,
 # r4_140_s0) on core 0 after vhead's stage, then attention_exit alone (part1a) on core 0; vf0_s0_140 alone (part1b)
-# on core 1 after its stage; then the four merges of the three parts. The same commands and episodes as `eval`;
+# on core 1 after its stage; then the four merges of the three parts (`merge`: of those parts that exist, so vhead can be decided first). The same commands and episodes as `eval`;
 # evaluate's episodes are fixed by the seed, not by which policies share a run.
 case "$1" in
   evalsplit0) evalpart 0 $RUN/vhead_s0_140,$R4/r4_140_s0 part0 && evalpart 0 attention_exit part1a ;;
   evalsplit1) evalpart 1 $RUN/vf0_s0_140 part1b ;;
   merge)
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
-      python -m jaxclass.evaluate --merge $(ls -d $RUN/part*-$S | grep -v '\.log$' | paste -sd,) --out $RUN/eval-$S
+      P=""; for K in part0 part1a part1b; do [ -f $RUN/$K-$S/results.json ] && P="$P,$RUN/$K-$S"; done
+      python -m jaxclass.evaluate --merge ${P#,} --out $RUN/eval-$S
     done ;;
 esac
