@@ -14,6 +14,8 @@
 # LEAD rule: E2 is a lead iff E2 - attention_exit (the seeds' mean) >= +1.0 at 20 AND 40 cv. E4 - the mean of its
 # four members beside, no rule; sf beside, no rule. A lead gets the full protocol next (5-40 targets, lone targets,
 # both dynamics, a further fresh set) before an ensemble is considered as a shipped policy.
+# Ran 2026-12-24 01:48-01:57 UTC on core 0 (AMD EPYC) beside a training on core 1: results.json, probe.log; verdict
+# in rules_output.txt.
 cd /work/main && source /work/venv/bin/activate
 RUN=/work/runs/ensemble_probe
 mkdir -p $RUN
