@@ -217,6 +217,8 @@ def main(argv=None):
     ap.add_argument("--temperatures", default="0.5,1.0")
     ap.add_argument("--samples", type=int, default=8, help="the search's sequences per plan (DAgger's teacher: 8)")
     ap.add_argument("--horizon", type=int, default=12, help="its simulated steps per sequence (DAgger's teacher: 12)")
+    ap.add_argument("--perturb-shape", default="white", choices=("white", "hold"),
+                    help="the search's perturbations in time (Search.perturb_shape; DAgger's teacher so far: white)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--student", help="a run folder or shipped name trained from --policy's seed: how much of the "
@@ -229,6 +231,8 @@ def main(argv=None):
         ap.error("--repeats must be at least 2 (the noise is a variance over repeats)")
     temps = [float(t) for t in a.temperatures.split(",") if t]
     settings = dict(samples=a.samples, horizon=a.horizon, perturb_space="raw")  # DAgger's teacher: 8 x 12
+    if a.perturb_shape != "white":  # recorded only where it differs, so the older tables' settings read the same
+        settings["perturb_shape"] = a.perturb_shape
     trained, search = build(a.policy, a.seed_index, settings)
     if a.student:
         student = build(a.student, a.student_seed_index, settings)[1]  # its own network (a wider one too)

@@ -164,10 +164,27 @@ def test_raw_and_box_fly_the_same_where_the_prior_is_inside_the_box():
 
 @pytest.mark.parametrize("field,value", [("samples", 1), ("horizon", 0), ("noise", -0.1), ("gamma", 1.5),
                                          ("replan", 4), ("perturb_steps", 7), ("perturb_space", "out"),
-                                         ("temperature", -0.1), ("repeats", 0)])
+                                         ("temperature", -0.1), ("repeats", 0),
+                                         ("perturb_shape", "pink")])
 def test_bad_settings_name_the_field(field, value):
     with pytest.raises(ValueError, match=field):
         Search(APPLY, NET_PARAMS, **dict(SMALL, **{field: value}))
+
+
+def test_hold_plans_are_one_direction_held_and_white_plans_are_not():
+    """perturb_shape "hold": every plan is one perturbation held for perturb_steps (its rows equal), so a DAgger
+    label (the first row) is the plan's whole direction; "white" plans change from step to step. Over 8 keys from a
+    fresh state (previous plan zero), a plan is the prior (zero) or a random candidate."""
+    _, state = reset(jax.random.PRNGKey(3), PARAMS)
+    prev = jnp.zeros((SMALL["perturb_steps"], 3))
+    for shape, held in (("hold", True), ("white", False)):
+        search = Search(APPLY, NET_PARAMS, **dict(SMALL, perturb_shape=shape))
+        plan = jax.jit(lambda k, s=search: s.plan(k, state, PARAMS, prev))
+        plans = np.stack([np.asarray(plan(jax.random.PRNGKey(20 + i))[0]) for i in range(8)])
+        moved = np.abs(plans).max(axis=(1, 2)) > 0
+        assert moved.sum() >= 2, (shape, moved)  # random candidates were chosen: the check means something
+        steady = np.abs(plans - plans[:, :1]).max(axis=(1, 2)) < 1e-7
+        assert steady.all() if held else not steady[moved].any(), (shape, steady)
 
 
 @pytest.mark.slow

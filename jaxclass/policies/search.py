@@ -27,6 +27,12 @@ simulator clips what it flies, `sanitize_action`, so it flies clip(mean + delta)
 inside the box both fly the same, and where it is past a bound the label's offset from the mean is
 the chosen perturbation itself, as likely outward as inward unless the score prefers one.
 
+The perturbations' shape in time (`perturb_shape`, also left open): "white" draws eps_i[t] independently at
+every step; "hold" draws one eps_i per sequence and holds it for all `perturb_steps` steps, so a plan is one
+direction of change flown for 2 s. A DAgger label is the chosen plan's FIRST step: under "white" that step is one
+of 8 independent draws, most of whose effect on the score comes from the other 7 (the label is ~95% noise,
+docs/search.md); under "hold" it is the plan's whole direction.
+
 Cost per plan: repeats x samples x horizon simulated steps and prior evaluations (batched over samples
 and repeats); per step of the episode, that over `replan`. A reference, not a deployable policy: it reads the
 true state and simulates the future (as `jaxclass.policies.planner` does).
@@ -66,6 +72,7 @@ class Search:
     perturb_space: str = "box"  # "box": clip(clip(mean) + delta); "raw": mean + delta (module docstring)
     temperature: float = 0.0  # 0: fly the best sequence; > 0: their score-weighted mean (`combine`)
     repeats: int = 1  # plans made with independent keys at each replan, their mean flown (module docstring)
+    perturb_shape: str = "white"  # "white": a draw per step; "hold": one draw held for perturb_steps (docstring)
     name: str = "search"
     stateful = True
 
@@ -78,6 +85,8 @@ class Search:
         check_float(self, "gamma", 0.0, 1.0)
         check_float(self, "temperature", 0.0, 100.0)
         check_int(self, "repeats", 1, 1024)
+        if self.perturb_shape not in ("white", "hold"):
+            raise ValueError(f"Search.perturb_shape must be 'white' or 'hold', got {self.perturb_shape!r}")
         if self.perturb_space not in ("box", "raw"):
             raise ValueError(f"Search.perturb_space must be 'box' or 'raw', got {self.perturb_space!r}")
         if self.replan > self.perturb_steps:
@@ -130,7 +139,9 @@ class Search:
         and samples - 2 random sequences; returns it (perturb_steps, 3) and its gain, the best score
         minus the prior's (sequence 0's): () >= 0."""
         k_eps, k_sim = jax.random.split(key)
-        eps = self.noise * jax.random.normal(k_eps, (self.samples - 2, self.perturb_steps, 3))
+        steps = 1 if self.perturb_shape == "hold" else self.perturb_steps  # "hold": one draw per sequence
+        eps = self.noise * jax.random.normal(k_eps, (self.samples - 2, steps, 3))
+        eps = jnp.broadcast_to(eps, (self.samples - 2, self.perturb_steps, 3))
         cands = jnp.concatenate([jnp.zeros((1, self.perturb_steps, 3)), previous[None], eps])
         scores = self.scores(k_sim, state, params, cands)
         return self.combine(cands, scores), jnp.max(scores) - scores[0]
