@@ -93,8 +93,8 @@ def labels(key, search, state, env: EnvParams, temperatures):
     temperature's weighted plan, and the argmax plan's gain."""
     k_eps, k_sim = jax.random.split(key)
     p = search.perturb_steps
-    eps = search.noise * jax.random.normal(k_eps, (search.samples - 2, p, 3))
-    cands = jnp.concatenate([jnp.zeros((2, p, 3)), eps])  # the prior, and a fresh "previous plan" (zeros)
+    # the prior, a fresh "previous plan" (zeros) and the random sequences (of the search's perturb_shape)
+    cands = jnp.concatenate([jnp.zeros((2, p, 3)), search.random_sequences(k_eps)])
     scores = search.scores(k_sim, state, env, cands)
     best = jnp.argmax(scores)
     z = (scores - jnp.max(scores)) / (jnp.std(scores) + 1e-6)

@@ -134,15 +134,19 @@ class Search:
 
         return jax.vmap(one, in_axes=1)(deltas)
 
+    def random_sequences(self, key):
+        """The samples - 2 random perturbation sequences of a plan, (samples - 2, perturb_steps, 3): noise x N(0, 1)
+        per step ("white") or one draw per sequence held for its perturb_steps steps ("hold")."""
+        steps = 1 if self.perturb_shape == "hold" else self.perturb_steps
+        eps = self.noise * jax.random.normal(key, (self.samples - 2, steps, 3))
+        return jnp.broadcast_to(eps, (self.samples - 2, self.perturb_steps, 3))
+
     def plan(self, key, state, params, previous):
         """The best of: no perturbation (the prior), `previous` (the last plan, already shifted)
         and samples - 2 random sequences; returns it (perturb_steps, 3) and its gain, the best score
         minus the prior's (sequence 0's): () >= 0."""
         k_eps, k_sim = jax.random.split(key)
-        steps = 1 if self.perturb_shape == "hold" else self.perturb_steps  # "hold": one draw per sequence
-        eps = self.noise * jax.random.normal(k_eps, (self.samples - 2, steps, 3))
-        eps = jnp.broadcast_to(eps, (self.samples - 2, self.perturb_steps, 3))
-        cands = jnp.concatenate([jnp.zeros((1, self.perturb_steps, 3)), previous[None], eps])
+        cands = jnp.concatenate([jnp.zeros((1, self.perturb_steps, 3)), previous[None], self.random_sequences(k_eps)])
         scores = self.scores(k_sim, state, params, cands)
         return self.combine(cands, scores), jnp.max(scores) - scores[0]
 

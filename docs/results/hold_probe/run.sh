@@ -26,3 +26,6 @@ for SHAPE in hold white; do
     --search horizon=12 --search perturb_space=raw --search perturb_shape=$SHAPE --targets 20,40 --episodes 120 \
     --seed 6830 --dynamics constant_velocity --out $RUN/search_$SHAPE > $RUN/search_$SHAPE.log 2>&1
 done
+# Added 02:05 UTC: the first start (02:01) printed white's 20-target table exactly: label_noise.py drew its own
+# white candidates instead of the search's. Stopped before any hold figure existed; label_noise.py now takes them
+# from Search.random_sequences (white bit-identical to before), and this script was started again unchanged.
