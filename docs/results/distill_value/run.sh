@@ -77,3 +77,15 @@ case "$1" in
       python -m jaxclass.evaluate --merge ${P#,} --out $RUN/eval-$S
     done ;;
 esac
+# Added 2026-12-24 04:00 UTC, before vf0_s0_140 is evaluated: the machine of 12-24 02:10 was shut down with vf0_s0 at
+# 40 of 65 updates, and its checkpoint (uncommitted) was lost with /work/runs; vf0_s0 was trained again from scratch
+# by `run.sh vf0 1` (the same command and seeds). part0 / part1a survive only as their merge, committed in
+# docs/results/distill_value/eval-*. So part1b runs on whichever core is free (`evalsplit1on CORE`), and `mergec`
+# merges the committed eval-* with part1b (the same episodes: evaluate's are fixed by the seed).
+case "$1" in
+  evalsplit1on) evalpart $2 $RUN/vf0_s0_140 part1b ;;
+  mergec)
+    for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
+      python -m jaxclass.evaluate --merge $HERE/eval-$S,$RUN/part1b-$S --out $RUN/eval-$S
+    done ;;
+esac
