@@ -1,5 +1,5 @@
 #!/bin/bash
-# 2026-12-24, written 04:27 UTC after hold_s0_140's verdict (not a lead, +0.96 / +0.12 cv) and before either table
+# 2026-12-24, written 04:24 UTC after hold_s0_140's verdict (not a lead, +0.96 / +0.12 cv) and before either table
 # below exists: label_noise.py's beta of hold_s0's round (before its stage) at the same 384 + 384 states as
 # distill_levers/label_noise/ (attention_exit seed 0, seed 0), one AMD EPYC core; a diagnostic, no rule.
 #   white: the registered table (the white teacher's signal, to compare with the other arms' betas)
