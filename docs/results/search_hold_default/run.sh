@@ -16,3 +16,5 @@ SHAPE=$1; C=${2:-0}
 taskset -c $C python -m jaxclass.evaluate --policy search --search-prior attention_exit --search perturb_space=raw \
   --search perturb_shape=$SHAPE --targets 20,40 --episodes 60 --seed 6835 --dynamics constant_velocity \
   --out $RUN/search_$SHAPE > $RUN/search_$SHAPE.log 2>&1
+# Added 04:25 UTC: the hold arm's first start (04:26) came too early (a waiting script's pattern was wrong) and ran
+# beside label_noise.py on core 0; it was stopped within a minute, before any figure existed, and queued again unchanged.
