@@ -18,3 +18,8 @@ taskset -c $C python -m jaxclass.evaluate --policy search --search-prior attenti
   --out $RUN/search_$SHAPE > $RUN/search_$SHAPE.log 2>&1
 # Added 04:25 UTC: the hold arm's first start (04:26) came too early (a waiting script's pattern was wrong) and ran
 # beside label_noise.py on core 0; it was stopped within a minute, before any figure existed, and queued again unchanged.
+# Added 04:30 UTC, before either arm has a figure: what the RULE's "default" means, made exact. Every config
+# written so far (train's teacher_settings, evaluate's --search) names only the fields it changes, so a new Search
+# default would silently change what an old run's teacher was on --resume. If the rule passes, the new default is
+# therefore the evaluation reference's (`evaluate --policy search`, `benchmarks/search_cost.py`), and the DAgger
+# teacher's default stays "white" (train records perturb_shape explicitly from then on); if it fails nothing changes.
