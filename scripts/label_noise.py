@@ -233,9 +233,10 @@ def main(argv=None):
     settings = dict(samples=a.samples, horizon=a.horizon, perturb_space="raw")  # DAgger's teacher: 8 x 12
     if a.perturb_shape != "white":  # recorded only where it differs, so the older tables' settings read the same
         settings["perturb_shape"] = a.perturb_shape
-    trained, search = build(a.policy, a.seed_index, settings)
+    built = dict(settings, perturb_shape=a.perturb_shape)  # always given: Search's own default is "hold" now
+    trained, search = build(a.policy, a.seed_index, built)
     if a.student:
-        student = build(a.student, a.student_seed_index, settings)[1]  # its own network (a wider one too)
+        student = build(a.student, a.student_seed_index, built)[1]  # its own network (a wider one too)
     base = trained.env if trained.env is not None else EnvParams()
     result = dict(policy=a.policy, seed_index=a.seed_index, student=a.student, search=settings, dynamics=a.dynamics,
                   episodes=a.episodes, every=a.every, snapshots=a.snapshots, repeats=a.repeats, seed=a.seed,

@@ -109,7 +109,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, required=True)
     a = ap.parse_args(argv)
     settings = dict(samples=8, horizon=12, perturb_space="raw")  # DAgger's teacher
-    trained, search = build(a.policy, a.seed_index, settings)
+    trained, search = build(a.policy, a.seed_index, dict(settings, perturb_shape="white"))  # the teacher's default
     base = trained.env if trained.env is not None else EnvParams()
     result = dict(policy=a.policy, seed_index=a.seed_index, search=settings, vf_coef=a.vf_coef, episodes=a.episodes,
                   every=a.every, snapshots=a.snapshots, seed=a.seed, machine=dict(

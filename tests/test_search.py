@@ -274,6 +274,10 @@ def test_the_search_teachers_settings_reach_it_and_bad_ones_name_the_field():
 
     teacher = teacher_policy("search", ("samples=8", "horizon=12", "perturb_steps=6"))
     assert (teacher.samples, teacher.horizon, teacher.perturb_steps, teacher.noise) == (8, 12, 6, 0.3)
+    # the teacher's perturb_shape default stays "white" (what every recorded teacher_settings was trained with), the
+    # evaluation search's is "hold" (docs/results/search_hold_default/); a setting reaches the teacher either way
+    assert teacher.perturb_shape == "white" and Search(APPLY, NET_PARAMS).perturb_shape == "hold"
+    assert teacher_policy("search", ("perturb_shape=hold",)).perturb_shape == "hold"
     with pytest.raises(ValueError, match="--teacher-setting.*no field 'net_params'.*samples"):
         teacher_policy("search", ("net_params=1",))
     with pytest.raises(ValueError, match="Search.horizon"):

@@ -99,7 +99,9 @@ def teacher_policy(name: str, search_settings: tuple = ()):
     if name == "search":  # expert iteration: the search around the shipped attention policy (its first seed)
         from jaxclass.policies.search import around_shipped, with_settings
 
-        return with_settings(around_shipped()[0], search_settings, "--teacher-setting")
+        # perturb_shape pinned to the teachers' default of every recorded run ("white"); Search's own default is "hold"
+        # now, and a recorded teacher_settings names only the fields it changed (set perturb_shape=hold to use it)
+        return with_settings(around_shipped(perturb_shape="white")[0], search_settings, "--teacher-setting")
     if name not in pretrained.available():
         raise ValueError(f"DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy "
                          f"({', '.join(pretrained.available())}), got {name!r}")

@@ -31,7 +31,10 @@ The perturbations' shape in time (`perturb_shape`, also left open): "white" draw
 every step; "hold" draws one eps_i per sequence and holds it for all `perturb_steps` steps, so a plan is one
 direction of change flown for 2 s. A DAgger label is the chosen plan's FIRST step: under "white" that step is one
 of 8 independent draws, most of whose effect on the score comes from the other 7 (the label is ~95% noise,
-docs/search.md); under "hold" it is the plan's whole direction.
+docs/search.md); under "hold" it is the plan's whole direction. "hold" is the default since 2026-12-24: the
+default search classifies +2.4 / +3.8 points more with it at 20 / 40 targets, the cheap one +1.9 / +3.2, at the same
+cost (docs/results/search_hold_default/, hold_probe/). The DAgger teacher (`teacher_policy`) keeps "white" as its
+default, so every recorded `teacher_settings` means what it meant when it was trained.
 
 Cost per plan: repeats x samples x horizon simulated steps and prior evaluations (batched over samples
 and repeats); per step of the episode, that over `replan`. A reference, not a deployable policy: it reads the
@@ -72,7 +75,7 @@ class Search:
     perturb_space: str = "box"  # "box": clip(clip(mean) + delta); "raw": mean + delta (module docstring)
     temperature: float = 0.0  # 0: fly the best sequence; > 0: their score-weighted mean (`combine`)
     repeats: int = 1  # plans made with independent keys at each replan, their mean flown (module docstring)
-    perturb_shape: str = "white"  # "white": a draw per step; "hold": one draw held for perturb_steps (docstring)
+    perturb_shape: str = "hold"  # "hold": one draw held for perturb_steps; "white": a draw per step (docstring)
     name: str = "search"
     stateful = True
 
