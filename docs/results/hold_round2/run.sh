@@ -56,3 +56,5 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
+# Added 05:02 UTC: both rounds started at 05:01, beside a clean-clone .ci/run on the same two cores (slower
+# while it runs).
