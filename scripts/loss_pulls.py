@@ -34,6 +34,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from label_noise import build, labels, live_states  # noqa: E402
 
+from jaxclass.policies.search import TEACHER_PERTURB_SHAPE  # noqa: E402
 from jaxclass.ppo.batch_apply import batch_apply  # noqa: E402
 from jaxclass.ppo.distill import distill_loss  # noqa: E402
 from jaxclass.sim import EnvParams, observe  # noqa: E402
@@ -109,7 +110,7 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, required=True)
     a = ap.parse_args(argv)
     settings = dict(samples=8, horizon=12, perturb_space="raw")  # DAgger's teacher
-    trained, search = build(a.policy, a.seed_index, dict(settings, perturb_shape="white"))  # the teacher's default
+    trained, search = build(a.policy, a.seed_index, dict(settings, perturb_shape=TEACHER_PERTURB_SHAPE))
     base = trained.env if trained.env is not None else EnvParams()
     result = dict(policy=a.policy, seed_index=a.seed_index, search=settings, vf_coef=a.vf_coef, episodes=a.episodes,
                   every=a.every, snapshots=a.snapshots, seed=a.seed, machine=dict(

@@ -97,11 +97,10 @@ def teacher_policy(name: str, search_settings: tuple = ()):
     if name == "handcrafted":
         return handcrafted
     if name == "search":  # expert iteration: the search around the shipped attention policy (its first seed)
-        from jaxclass.policies.search import around_shipped, with_settings
+        from jaxclass.policies.search import TEACHER_PERTURB_SHAPE, around_shipped, with_settings
 
-        # perturb_shape pinned to the teachers' default of every recorded run ("white"); Search's own default is "hold"
-        # now, and a recorded teacher_settings names only the fields it changed (set perturb_shape=hold to use it)
-        return with_settings(around_shipped(perturb_shape="white")[0], search_settings, "--teacher-setting")
+        teacher = around_shipped(perturb_shape=TEACHER_PERTURB_SHAPE)[0]  # recorded runs keep their teacher
+        return with_settings(teacher, search_settings, "--teacher-setting")
     if name not in pretrained.available():
         raise ValueError(f"DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy "
                          f"({', '.join(pretrained.available())}), got {name!r}")
