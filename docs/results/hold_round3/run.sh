@@ -66,3 +66,7 @@ case "$1" in
     evalpart 1 $RUN/h4_s1_140,attention_exit,$RUN/h3_s1_140 r4/part1 6840 6841 &
     wait; merge r4/ ;;
 esac
+# Added 07:07 UTC: both rounds and stages ran 06:18-07:02 alone on the two cores (122-128 labelled steps/s);
+# evaluated 07:02-07:06. RESULT (rules_output.txt): 2-seed mean 78.54 / 52.23 cv vs attention_exit 78.04 / 52.12:
+# (a) +0.50 / +0.10 fails; (b)-(d) hold -> attention_exit stays. Over its start h2_sS_140 on the same set (78.44 /
+# 52.87 mean) the third round added +0.10 / -0.64: held rounds have stopped adding, as white rounds did.
