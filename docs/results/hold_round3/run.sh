@@ -70,3 +70,6 @@ esac
 # evaluated 07:02-07:06. RESULT (rules_output.txt): 2-seed mean 78.54 / 52.23 cv vs attention_exit 78.04 / 52.12:
 # (a) +0.50 / +0.10 fails; (b)-(d) hold -> attention_exit stays. Over its start h2_sS_140 on the same set (78.44 /
 # 52.87 mean) the third round added +0.10 / -0.64: held rounds have stopped adding, as white rounds did.
+# Added 07:12 UTC: the fourth round registered above is NOT run: exploratory evaluations on set 6838 after
+# the verdict (explore/) found the 1-40 stage costing at 20 targets; docs/results/no_stage/run.sh replaces it (sets
+# 6840 / 6841 move there, unused so far).
