@@ -59,3 +59,8 @@ case "$1" in
     evalpart 1 $RUN/h4n_s1,attention_exit,$H3/h3_s1 B/part1 6842 6843 &
     wait; merge B/ ;;
 esac
+# Added 07:23 UTC: A ran 07:13-07:21 (both cores), then B's two rounds started. RESULT A
+# (rules_output_A.txt): h3_s0 / h3_s1 2-seed mean 80.65 / 53.67 cv vs attention_exit 79.21 / 52.30: (a) +1.44 / +1.36,
+# (b) sf +2.17 / +1.47, (c) holds, (d) 0 / 0 cv and 0 / 1 sf lone missed -> SHIP: attention_exit is now h3_s0 / h3_s1
+# (the previous weights in previous_attention_exit/). The stage's cost did not repeat here at 20 targets: h3_sS_140
+# beside, mean 80.84 / 52.59: the stage's effect vs the round alone +0.19 / -1.08 here, -0.87 / -0.24 on 6838.
