@@ -64,3 +64,8 @@ esac
 # (b) sf +2.17 / +1.47, (c) holds, (d) 0 / 0 cv and 0 / 1 sf lone missed -> SHIP: attention_exit is now h3_s0 / h3_s1
 # (the previous weights in previous_attention_exit/). The stage's cost did not repeat here at 20 targets: h3_sS_140
 # beside, mean 80.84 / 52.59: the stage's effect vs the round alone +0.19 / -1.08 here, -0.87 / -0.24 on 6838.
+# Added 08:08 UTC: B's rounds ran 07:21-07:59 (112-117 labelled steps/s per core), evaluated 07:59-08:08
+# against the newly shipped attention_exit (= h3_s0 / h3_s1). RESULT B (rules_output_B.txt): h4n 2-seed mean 80.62 /
+# 53.75 cv vs attention_exit 79.96 / 53.06: (a) +0.67 / +0.69 fails, (b) sf -0.79 / -0.61 fails, (d) h4n_s1 misses
+# 6 of 800 lone sf targets (attention itself 5 on this set) -> attention_exit stays (h3). The shipped weights on this
+# third set: 79.96 / 53.06 cv (h3_s0 81.12, h3_s1 78.79 at 20).
