@@ -12,3 +12,5 @@ for C in 0 1; do
     --dynamics constant_velocity --out $RUN/t$N > $RUN/t$N.log 2>&1 &
 done
 wait
+# Added 08:26 UTC: RESULT 20 targets 78.23 +- 0.58, 40 targets 53.52 +- 0.38. Over the three fresh
+# 120-episode sets (6840, 6842, 6845) the shipped weights read 79.61 / 53.42: the 20-target cell is short of 80.
