@@ -50,3 +50,5 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
+# Added 08:57 UTC: round 2 of both seeds started 08:27 (125 labelled steps/s per core); partial
+# checkpoints (50 of 65 updates) committed in partial_nc2_sS/ at the session's end; `run.sh train 2 S` resumes them.
