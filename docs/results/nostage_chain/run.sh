@@ -52,3 +52,5 @@ case "$1" in
 esac
 # Added 08:57 UTC: round 2 of both seeds started 08:27 (125 labelled steps/s per core); partial
 # checkpoints (50 of 65 updates) committed in partial_nc2_sS/ at the session's end; `run.sh train 2 S` resumes them.
+# Added 09:07 UTC: round 2 finished 09:07 for both seeds (nc2_sS committed, partials dropped; not looked at).
+# Next: `setsid nohup bash run.sh train 3 S &` for S = 0, 1, then `run.sh eval`.
