@@ -8,13 +8,16 @@ On one machine the fastest layout measured is one process with one XLA CPU devic
 is then an in-process all-reduce. `spawn_local(argv, n)` starts `n` copies of
 `python -m jaxclass.train argv` on this machine, each pinned to its own share of the CPU cores
 and joined over Gloo (the path of several hosts, so it can be tried on one machine;
-docs/training.md gives its measured cost), waits for them, and returns the first failing exit
-status. Process 0 prints and writes the run folder; the others stay quiet unless they fail.
+docs/training.md gives its measured cost) and waits for them; when one fails it ends the others,
+says in one line which process failed and how, and returns that exit status (128 + N for a
+signal N, as a shell reports it). Process 0 prints and writes the run folder; the others stay
+quiet unless they fail.
 """
 
 from __future__ import annotations
 
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -105,22 +108,54 @@ def core_shares(n: int, cores: list[int] | None = None) -> list[set[int]]:
     return [{cores[i % len(cores)]} for i in range(n)]
 
 
-def _first_failure(procs, logs) -> int | None:
-    """The exit code of the first child that failed (the others terminated, its log's tail printed:
-    they would wait for it in a collective forever), 0 once all succeeded, None while any runs."""
+def describe_exit(code: int) -> str:
+    """A child's exit in words: "was killed by SIGKILL" (Popen's negative codes) or "exited with status 3"."""
+    if code < 0:
+        try:
+            return f"was killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"was killed by signal {-code}"
+    return f"exited with status {code}"
+
+
+def shell_status(code: int) -> int:
+    """The exit status a shell reports for a child's code: 128 + N when killed by signal N."""
+    return 128 - code if code < 0 else code
+
+
+def run_folder(argv: list[str]) -> str:
+    """The run folder named by --out or --resume in a train command line ("RUN_FOLDER" when neither is)."""
+    for flag in ("--out", "--resume"):
+        for j, a in enumerate(argv):
+            if a == flag and j + 1 < len(argv):
+                return argv[j + 1]
+            if a.startswith(flag + "="):
+                return a.split("=", 1)[1]
+    return "RUN_FOLDER"
+
+
+def _first_failure(procs, logs, folder: str = "RUN_FOLDER") -> int | None:
+    """The exit status of the job once a child failed (the others terminated: they would wait for it in a
+    collective forever), 0 once all succeeded, None while any runs. The child named is the cause: of those found
+    failed in one poll, one killed by a signal before one that exited with an error (a survivor's own error, e.g.
+    Gloo's "connection closed", is a consequence); its log's tail and one line saying what happened are printed."""
     codes = [p.poll() for p in procs]
     failed = [(i, c) for i, c in enumerate(codes) if c not in (None, 0)]
     if not failed:
         return 0 if all(c == 0 for c in codes) else None
-    i, code = failed[0]
+    i, code = min(failed, key=lambda f: (f[1] >= 0, f[0]))
     for p in procs:
         if p.poll() is None:
             p.terminate()
     if logs[i] is not None:
         logs[i].seek(0)
         tail = logs[i].read().decode(errors="replace")[-3000:]
-        print(f"process {i} failed (exit {code}):\n{tail}", file=sys.stderr)
-    return code
+        if tail.strip():
+            print(f"process {i}'s last output:\n{tail}", file=sys.stderr)
+    print(f"jaxclass: process {i} of {len(procs)} {describe_exit(code)}, so the job stopped (the other processes "
+          f"were ended); {folder} keeps its last checkpoint, if one was written: continue with --resume {folder} "
+          "and the same --local-processes.", file=sys.stderr)
+    return shell_status(code)
 
 
 def _wait_after_interrupt(procs, grace_s: float = 30.0) -> None:
@@ -147,7 +182,7 @@ def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train") -> int:
             # no preexec_fn: forking a process whose JAX runtime has started threads is unsafe; the
             # child pins itself (--cpu-cores) before starting its own
             procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT if log else None))
-        while (code := _first_failure(procs, logs)) is None:
+        while (code := _first_failure(procs, logs, run_folder(argv))) is None:
             time.sleep(0.2)
         return code
     except KeyboardInterrupt:
