@@ -54,3 +54,8 @@ esac
 # checkpoints (50 of 65 updates) committed in partial_nc2_sS/ at the session's end; `run.sh train 2 S` resumes them.
 # Added 09:07 UTC: round 2 finished 09:07 for both seeds (nc2_sS committed, partials dropped; not looked at).
 # Next: `setsid nohup bash run.sh train 3 S &` for S = 0, 1, then `run.sh eval`.
+# Added 10:17 UTC: round 3 ran 09:21-10:07 (106-116 labelled steps/s per core), evaluated 10:07-10:17.
+# RESULT (rules_output.txt): nc3 2-seed mean 79.40 / 53.63 cv vs attention_exit 80.02 / 53.71: (a) -0.62 / -0.08
+# fails; (b) sf -0.04 / +0.64, (c), (d) hold -> attention_exit stays. The shipped chain's two stages did not cost
+# at the end of the chain (h3_sS beside: 80.67 / 54.15 and 79.38 / 53.27). halfrate/ started 10:17 from h3 (this
+# verdict is what its run.sh reads).
