@@ -57,3 +57,7 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
+# Added 12:04 UTC: nostage_chain's verdict was "stay", so START = h3 (both logs say so). Both rounds ran
+# 10:17-12:05 at 62-115 labelled steps/s per core (slowed by two clean-clone CI runs beside them); partial
+# checkpoints (100 of 129 updates, both seeds) committed in partial_hr_sS/ at the session's end; nothing looked at.
+# Next: `run.sh train S` for S = 0, 1 (resumes them), then `run.sh eval` and check_rules.py.
