@@ -123,17 +123,6 @@ def shell_status(code: int) -> int:
     return 128 - code if code < 0 else code
 
 
-def run_folder(argv: list[str]) -> str:
-    """The run folder named by --out or --resume in a train command line ("RUN_FOLDER" when neither is)."""
-    for flag in ("--out", "--resume"):
-        for j, a in enumerate(argv):
-            if a == flag and j + 1 < len(argv):
-                return argv[j + 1]
-            if a.startswith(flag + "="):
-                return a.split("=", 1)[1]
-    return "RUN_FOLDER"
-
-
 def _first_failure(procs, logs, folder: str = "RUN_FOLDER") -> int | None:
     """The exit status of the job once a child failed (the others terminated: they would wait for it in a
     collective forever), 0 once all succeeded, None while any runs. The child named is the cause: of those found
@@ -168,8 +157,9 @@ def _wait_after_interrupt(procs, grace_s: float = 30.0) -> None:
             p.kill()
 
 
-def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train") -> int:
-    """Run `python -m module argv --coordinator ... --process-id i` for i < n on this machine."""
+def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train", folder: str = "RUN_FOLDER") -> int:
+    """Run `python -m module argv --coordinator ... --process-id i` for i < n on this machine; `folder` (the run
+    folder) is named in the resume command printed when one fails."""
     address = f"127.0.0.1:{free_port()}"
     shares = core_shares(n)
     procs, logs = [], []
@@ -182,7 +172,7 @@ def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train") -> int:
             # no preexec_fn: forking a process whose JAX runtime has started threads is unsafe; the
             # child pins itself (--cpu-cores) before starting its own
             procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT if log else None))
-        while (code := _first_failure(procs, logs, run_folder(argv))) is None:
+        while (code := _first_failure(procs, logs, folder)) is None:
             time.sleep(0.2)
         return code
     except KeyboardInterrupt:

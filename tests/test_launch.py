@@ -29,12 +29,6 @@ def test_describe_exit_and_shell_status():
     assert launch.shell_status(-9) == 137 and launch.shell_status(-15) == 143 and launch.shell_status(2) == 2
 
 
-def test_run_folder_from_the_command_line():
-    assert launch.run_folder(["--preset", "paper", "--out", "runs/a"]) == "runs/a"
-    assert launch.run_folder(["--resume=runs/b"]) == "runs/b"
-    assert launch.run_folder(["--preset", "paper"]) == "RUN_FOLDER"
-
-
 def test_running_and_all_done():
     assert launch._first_failure([FakeChild(None), FakeChild(0)], [None, None]) is None
     assert launch._first_failure([FakeChild(0), FakeChild(0)], [None, None]) == 0

@@ -231,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
         except ValueError as err:
             ap.error(f"{err} (--local-processes)")
         return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),
-                                  args.local_processes)
+                                  args.local_processes, folder=str(out))
     _start_jax(args, ap, config, job, check_teacher=not resume)
     try:
         result = run(config, out, resume, stop_after=args.stop_after)
