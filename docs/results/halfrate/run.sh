@@ -61,3 +61,9 @@ esac
 # 10:17-12:05 at 62-115 labelled steps/s per core (slowed by two clean-clone CI runs beside them); partial
 # checkpoints (100 of 129 updates, both seeds) committed in partial_hr_sS/ at the session's end; nothing looked at.
 # Next: `run.sh train S` for S = 0, 1 (resumes them), then `run.sh eval` and check_rules.py.
+# Added 13:16 UTC: both rounds resumed 12:47 from the partials (109-122 labelled steps/s per core), finished 13:06;
+# evaluated 13:08-13:15. RESULT (rules_output.txt): hr 2-seed mean 80.60 / 54.32 cv vs attention_exit 80.54 / 53.80:
+# (a) +0.06 / +0.52 fails; (b) sf -0.04 / +0.62, (c), (d) hold (lone at most 3 of 800) -> attention_exit stays.
+# h4n beside, paired (same start and seeds, 1x recipe): 79.75 / 53.54 cv, so the halved rate over twice the labels
+# is +0.85 / +0.78 over the 1x round here (sf +0.27 / +1.22). The shipped weights on this set: 80.54 / 53.80.
+# partial_hr_sS/ removed (hr_sS/ hold the whole round; train.log = the partial's log + the resumed one).
