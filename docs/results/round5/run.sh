@@ -58,7 +58,7 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
-# Added 14:18 UTC: START = hr (choose_start.py: halfrate's mean had the highest 20 + 40 cv sum on set 6848). Both
+# Added 14:17 UTC: START = hr (choose_start.py: halfrate's mean had the highest 20 + 40 cv sum on set 6848). Both
 # rounds ran 13:16-14:08 (89-115 labelled steps/s per core), evaluated 14:08-14:16. RESULT (rules_output.txt): r5
 # 2-seed mean 80.37 / 53.59 cv vs attention_exit 80.38 / 53.19: (a) -0.00 / +0.41 fails; (b) sf +0.77 / +0.59, (c),
 # (d) hold (lone at most 2 of 800) -> attention_exit stays. hr_sS beside: 80.19 / 53.40 cv, so this round added
