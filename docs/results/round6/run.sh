@@ -49,3 +49,6 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
+# Added 15:29 UTC: both rounds ran 14:37-15:28 from r5_sS (114-122 labelled steps/s per core) and were stopped at the
+# session's end; partial checkpoints (90 of 129 updates, both seeds) committed in partial_r6_sS/; nothing looked at.
+# Next: `run.sh train S` for S = 0, 1 (resumes them, ~22 min per core), then `run.sh eval` and check_rules.py.
