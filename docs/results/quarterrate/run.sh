@@ -1,0 +1,57 @@
+#!/bin/bash
+# Issue 28, written 2026-12-24 15:45 UTC, while round6's rounds finish, before round6 is evaluated, and before sets
+# 6854 / 6855 exist anywhere.
+# Why: from the shipped weights (hold_round3/h3_sS) with the same seeds (1021 + S), the 1x held round (no_stage/h4n_sS:
+# 262,144 labelled steps at distillation lr 1e-4) and halfrate's round (hr_sS: 524,288 at 5e-5) read 79.75 / 53.54
+# and 80.60 / 54.32 at 20 / 40 cv on set 6848: halving the rate over twice the labels gained +0.85 / +0.78. The
+# labels are mostly noise (snr ~0.05, docs/search.md); a smaller step over more labels keeps the drift along their
+# mean and shrinks the noise's random walk (variance ~ lr^2 x steps). The next point of that curve: a quarter of the
+# rate over four times the labels, one factor (the rate and length together) at four times a 1x round's cost.
+# START: hold_round3/h3_sS (the shipped attention_exit's folders), as h4n and hr, so the three are paired: 1x / 2x / 4x.
+# RECIPE: hold_round3's held round with --distill-steps 1048576 --distill-learning-rate 2.5e-5 (and nothing else), no
+# stage after, training seed 1021 + S. ~146 min per core at ~120 labelled steps/s: spans sessions, partial checkpoints
+# in partial_qr_sS/ (`run.sh train S` resumes exactly).
+# RULE (docs/results/ship_rule.py): qr_s0 / qr_s1's mean against attention_exit (the weights shipped when evaluated)
+# on fresh set 6854 (120 eps/cell, 5/10/20/40, both dynamics; lone 6855, 800): (a) >= +1 at 20 AND 40 cv, (b) not
+# more than 0.5 below at 20 / 40 sf, (c) not more than 1.5 below attention at 5 / 10, (d) each seed <= 4 of 800 lone
+# missed. Beside (no rule, the curve): halfrate/hr_sS and no_stage/h4n_sS on the same set; check_rules.py prints the
+# 2-seed means' differences qr - hr and hr - h4n at 20 / 40 under both dynamics.
+cd /work/main && source /work/venv/bin/activate
+RUN=/work/runs/quarterrate
+HERE=docs/results/quarterrate
+mkdir -p $RUN
+start() { echo docs/results/hold_round3/h3_s$1; }  # S
+round() {  # S (= its core)
+  local arm=qr_s$1
+  if [ -f $RUN/$arm/checkpoint.npz ] || [ -f $HERE/partial_$arm/checkpoint.npz ]; then
+    [ -f $RUN/$arm/checkpoint.npz ] || { mkdir -p $RUN/$arm && cp $HERE/partial_$arm/* $RUN/$arm/; }
+    taskset -c $1 python -m jaxclass.train --resume $RUN/$arm --cpu-cores $1 >> $RUN/$arm.log 2>&1
+  else
+    taskset -c $1 python -m jaxclass.train --preset distill --network attention --net init_from=$(start $1) \
+      --net init_seed=0 --teacher search --teacher-prior student --teacher-setting samples=8 \
+      --teacher-setting horizon=12 --teacher-setting perturb_space=raw --teacher-setting perturb_shape=hold \
+      --label-weight search_gain --distill-steps 1048576 --distill-learning-rate 2.5e-5 --phases 4096:20:40 \
+      --learning-rate 1e-5 --closing-episodes 0 --last-chunk whole --seed $((1021 + $1)) --cpu-cores $1 \
+      --out $RUN/$arm >> $RUN/$arm.log 2>&1
+  fi
+}
+evalpart() {  # CORE POLICIES PART
+  for D in constant_velocity social_forces; do
+    taskset -c $1 python -m jaxclass.evaluate --policy $2 --targets 1 --episodes 800 --seed 6855 --dynamics $D \
+      --out $RUN/$3-one-$D > $RUN/$3-one-$D.log 2>&1
+    taskset -c $1 python -m jaxclass.evaluate --policy $2 --targets 5,10,20,40 --episodes 120 --seed 6854 \
+      --dynamics $D --out $RUN/$3-$D > $RUN/$3-$D.log 2>&1
+  done
+}
+QR=$HERE; [ -f $RUN/qr_s0/policy.npz ] && QR=$RUN
+H=docs/results
+case "$1" in
+  train) echo "start: $(start $2)" >> $RUN/qr_s$2.log; round $2 ;;  # S
+  eval)  # after both seeds' rounds; attention_exit is whatever ships then
+    evalpart 0 $QR/qr_s0,attention,$H/halfrate/hr_s0,$H/no_stage/h4n_s0 part0 &
+    evalpart 1 $QR/qr_s1,attention_exit,$H/halfrate/hr_s1,$H/no_stage/h4n_s1 part1 &
+    wait
+    for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
+      python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
+    done ;;
+esac
