@@ -52,3 +52,9 @@ esac
 # Added 15:29 UTC: both rounds ran 14:37-15:28 from r5_sS (114-122 labelled steps/s per core) and were stopped at the
 # session's end; partial checkpoints (90 of 129 updates, both seeds) committed in partial_r6_sS/; nothing looked at.
 # Next: `run.sh train S` for S = 0, 1 (resumes them, ~22 min per core), then `run.sh eval` and check_rules.py.
+# Added 16:25 UTC: both rounds resumed 15:42 from the partials (110-127 labelled steps/s per core), finished 16:10;
+# evaluated 16:10-16:19. RESULT (rules_output.txt): r6 2-seed mean 80.67 / 54.81 cv vs attention_exit 80.19 / 53.48:
+# (a) +0.48 / +1.33 fails (at 20); (b) sf -0.42 / +1.51, (c), (d) hold (lone at most 1 of 800) -> attention_exit
+# stays. r5 beside (its start): 80.18 / 54.15 cv, so this round added +0.49 / +0.67 (sf -0.66 / +1.40).
+# The shipped weights on this set: 80.19 / 53.48. partial_r6_sS/ removed (r6_sS/ hold the whole round; train.log =
+# the partial's log + the resumed one).
