@@ -55,3 +55,10 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
+# Added 17:40 UTC: both rounds ran 16:23-17:35 from h3_sS, stopped at a checkpoint for this session's benchmark and CI:
+# partial checkpoints committed in partial_qr_sS/ (seed 0 at 80, seed 1 at 60 of 257 updates; seed 1 was paused
+# 16:45-16:58 for a speed probe); nothing looked at. This machine ran them at 62-70 labelled steps/s per core (round6,
+# an hour before, 110-127); from 16:58 (seed 0) and 17:13 (seed 1) glibc's heap trimming was switched off inside the
+# live processes (gdb: mallopt, what jaxclass.host_heap now does at the CLIs' start; it changes no number the run
+# computes) and they ran at ~98. Next: `run.sh train S` for S = 0, 1 (resumes them; 177 / 197 updates left, ~110 / 120 min per core at
+# 100-120 steps/s), then `run.sh eval` and check_rules.py.
