@@ -37,7 +37,7 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from jaxclass import settings
+from jaxclass import host_heap, settings
 from jaxclass.command_line import UsageError, add_episode_arguments, check_drones, drone_model
 from jaxclass.eval_report import GRID_KEYS, merge_results, results_tables, write_outputs  # noqa: F401 (public here)
 from jaxclass.files import ArtifactError
@@ -227,6 +227,7 @@ def _evaluated(args) -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
+    host_heap.keep_heap()  # before XLA allocates: freed buffers stay in the heap (jaxclass/host_heap.py)
     ap = _parser()
     args = ap.parse_args(argv)
     try:

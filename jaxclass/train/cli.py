@@ -14,7 +14,7 @@ from pathlib import Path
 
 import jax
 
-from jaxclass import launch, settings
+from jaxclass import host_heap, launch, settings
 from jaxclass.policies import teacher_policy
 from jaxclass.ppo import Phase, checkpoint
 from jaxclass.ppo.trainer import check_shards
@@ -212,6 +212,7 @@ def _start_jax(args, ap, config, job, check_teacher: bool) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    host_heap.keep_heap()  # before XLA allocates: freed buffers stay in the heap (jaxclass/host_heap.py)
     ap = make_parser()
     args = ap.parse_args(argv)
     job = _check_flags(args, ap)
