@@ -32,11 +32,10 @@ def _libc_mallopt():
     """glibc's `mallopt`, or None where this process's C library is not glibc (macOS, musl, Windows)."""
     try:
         libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-        version = libc.gnu_get_libc_version  # glibc only
+        libc.gnu_get_libc_version  # glibc only: elsewhere the lookup fails
         mallopt = libc.mallopt
     except (OSError, AttributeError):
         return None
-    version.restype = ctypes.c_char_p
     mallopt.argtypes, mallopt.restype = (ctypes.c_int, ctypes.c_int), ctypes.c_int
     return mallopt
 
