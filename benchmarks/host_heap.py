@@ -60,10 +60,27 @@ def start(args: list[str], core: int, keep: str, out: Path) -> tuple[subprocess.
     return p, log, time.perf_counter()
 
 
-def finish(p: subprocess.Popen, log: Path, t0: float, prefix: str) -> dict:
-    """Wait for the run; its rate, faults per second and kernel share (from its own rusage)."""
-    _, status, usage = os.wait4(p.pid, 0)
-    wall = time.perf_counter() - t0
+def reap(procs: list[subprocess.Popen]) -> list[tuple[int, object, float]]:
+    """Wait for all runs; per run (exit status, its rusage, the moment it ended), in the order given.
+
+    Polls each with WNOHANG so a run that ends first gets its own end time, not the time its partner ended (its
+    faults per second are over its own lifetime).
+    """
+    done: dict[int, tuple[int, object, float]] = {}
+    while len(done) < len(procs):
+        for p in procs:
+            if p.pid not in done:
+                pid, status, usage = os.wait4(p.pid, os.WNOHANG)
+                if pid:
+                    done[p.pid] = (status, usage, time.perf_counter())
+        if len(done) < len(procs):
+            time.sleep(0.2)
+    return [done[p.pid] for p in procs]
+
+
+def finish(p: subprocess.Popen, log: Path, t0: float, prefix: str, status: int, usage, t1: float) -> dict:
+    """A reaped run's rate, faults per second of its own lifetime and kernel share (from its own rusage)."""
+    wall = t1 - t0
     p.returncode = os.waitstatus_to_exitcode(status)
     text = log.read_text()
     if p.returncode != 0:
@@ -103,8 +120,10 @@ def main(argv: list[str] | None = None) -> int:
             for r in range(args.rounds):
                 pair = [(name, keep, cores[(i + r) % 2]) for i, (name, keep) in enumerate(VARIANTS)]
                 running = [(name, core, *start(cli, core, keep, Path(tmp) / f"{w}-{name}-{r}")) for name, keep, core in pair]
-                for name, core, p, log, t0 in running:
-                    row = {"workload": w, "variant": name, "round": r, "core": core, **finish(p, log, t0, prefix)}
+                ends = reap([p for _, _, p, _, _ in running])
+                for (name, core, p, log, t0), end in zip(running, ends):
+                    row = {"workload": w, "variant": name, "round": r, "core": core,
+                           **finish(p, log, t0, prefix, *end)}
                     rows.append(row)
                     print(f"  {w:<7} round {r} {name:<15} core {core}: {row['env_steps_per_s']:>8,.0f} steps/s, "
                           f"{row['minor_faults_per_s']:>8,.0f} minor faults/s, kernel {row['kernel_share']:.0%}",

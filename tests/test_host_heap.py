@@ -93,3 +93,16 @@ def test_the_clis_keep_the_heap_first(monkeypatch, main, argv):
     with pytest.raises(SystemExit):
         main(argv)
     assert calls == [1]
+
+
+def test_benchmark_reaps_each_run_at_its_own_end():
+    """benchmarks/host_heap.py divides a run's faults by its own lifetime: a run that ends first is not charged
+    the time its partner ran on (the old sequential wait did that)."""
+    from benchmarks.host_heap import reap
+
+    long = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(1.5)"])
+    short = subprocess.Popen([sys.executable, "-c", "pass"])
+    (s_long, u_long, t_long), (s_short, u_short, t_short) = reap([long, short])
+    assert s_long == 0 and s_short == 0
+    assert t_long - t_short > 0.8  # the short one was reaped when it ended, ~1.5 s before the long one
+    assert u_short.ru_utime + u_short.ru_stime > 0 and u_long.ru_maxrss > 0
