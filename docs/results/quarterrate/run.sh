@@ -54,6 +54,16 @@ case "$1" in
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
+  # The same evaluation split so that it can start as each round ends (added 19:25, see the note at the end):
+  # part0 after qr_s0's round, part1b (the three policies of part1 that are not qr_s1) whenever a core is free,
+  # part1a (qr_s1) after its round, then merge3. Same policies, episodes and commands; only the grouping differs.
+  part0)  evalpart $2 $QR/qr_s0,attention,$H/halfrate/hr_s0,$H/no_stage/h4n_s0 part0 ;;  # CORE
+  part1b) evalpart $2 attention_exit,$H/halfrate/hr_s1,$H/no_stage/h4n_s1 part1b ;;  # CORE
+  part1a) evalpart $2 $QR/qr_s1 part1a ;;  # CORE
+  merge3)
+    for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
+      python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1a-$S,$RUN/part1b-$S --out $RUN/eval-$S
+    done ;;
 esac
 # Added 17:40 UTC: both rounds ran 16:23-17:35 from h3_sS, stopped at a checkpoint for this session's benchmark and CI:
 # partial checkpoints committed in partial_qr_sS/ (seed 0 at 80, seed 1 at 60 of 257 updates; seed 1 was paused
@@ -62,3 +72,7 @@ esac
 # live processes (gdb: mallopt, what jaxclass.host_heap now does at the CLIs' start; it changes no number the run
 # computes) and they ran at ~98. Next: `run.sh train S` for S = 0, 1 (resumes them; 177 / 197 updates left, ~110 / 120 min per core at
 # 100-120 steps/s), then `run.sh eval` and check_rules.py.
+# Added 19:25 UTC (next session): resumed both rounds at 18:57 from the partials (71-97 labelled steps/s per core,
+# keep_heap on, no faults: the machine is slow tonight). qr_s0 should end ~21:05 and qr_s1 ~21:27, so the evaluation
+# starts as each round ends (the part0 / part1b / part1a / merge3 cases above, the same evaluation grouped
+# differently) instead of after both. Nothing of the rounds looked at.
