@@ -54,15 +54,16 @@ case "$1" in
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
-  # The same evaluation split so that it can start as each round ends (added 19:25, see the note at the end):
-  # part0 after qr_s0's round, part1b (the three policies of part1 that are not qr_s1) whenever a core is free,
-  # part1a (qr_s1) after its round, then merge3. Same policies, episodes and commands; only the grouping differs.
+  # The same evaluation split so that it can start as each round ends (added 19:25, regrouped 19:47 before any of it
+  # ran; see the notes at the end): part0 then part1c on core 0 after qr_s0's round, part1a then part1b on core 1
+  # after qr_s1's, then merge4. Same policies, episodes and commands as `eval`; only the grouping differs.
   part0)  evalpart $2 $QR/qr_s0,attention,$H/halfrate/hr_s0,$H/no_stage/h4n_s0 part0 ;;  # CORE
-  part1b) evalpart $2 attention_exit,$H/halfrate/hr_s1,$H/no_stage/h4n_s1 part1b ;;  # CORE
   part1a) evalpart $2 $QR/qr_s1 part1a ;;  # CORE
-  merge3)
+  part1b) evalpart $2 attention_exit,$H/halfrate/hr_s1 part1b ;;  # CORE
+  part1c) evalpart $2 $H/no_stage/h4n_s1 part1c ;;  # CORE
+  merge4)
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
-      python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1a-$S,$RUN/part1b-$S --out $RUN/eval-$S
+      python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1a-$S,$RUN/part1b-$S,$RUN/part1c-$S --out $RUN/eval-$S
     done ;;
 esac
 # Added 17:40 UTC: both rounds ran 16:23-17:35 from h3_sS, stopped at a checkpoint for this session's benchmark and CI:
@@ -76,3 +77,5 @@ esac
 # keep_heap on, no faults: the machine is slow tonight). qr_s0 should end ~21:05 and qr_s1 ~21:27, so the evaluation
 # starts as each round ends (the part0 / part1b / part1a / merge3 cases above, the same evaluation grouped
 # differently) instead of after both. Nothing of the rounds looked at.
+# Added 19:47 UTC: regrouped (before any evaluation ran) so that the two cores end together: qr_s0's round
+# should end ~21:23 and qr_s1's ~21:31 (87-93 steps/s).
