@@ -79,3 +79,6 @@ esac
 # differently) instead of after both. Nothing of the rounds looked at.
 # Added 19:47 UTC: regrouped (before any evaluation ran) so that the two cores end together: qr_s0's round
 # should end ~21:23 and qr_s1's ~21:31 (87-93 steps/s).
+# Added 20:25 UTC: the rounds slowed (82-89 steps/s): qr_s0 should end ~21:27, qr_s1 ~21:38, too late for the whole
+# evaluation this session. As each round ends: part1c, part1b on core 0, part1a on core 1; part0 (and merge4,
+# check_rules.py) next session.
