@@ -61,6 +61,13 @@ case "$1" in
   part1a) evalpart $2 $QR/qr_s1 part1a ;;  # CORE
   part1b) evalpart $2 attention_exit,$H/halfrate/hr_s1 part1b ;;  # CORE
   part1c) evalpart $2 $H/no_stage/h4n_s1 part1c ;;  # CORE
+  part0a) evalpart $2 $QR/qr_s0,attention part0a ;;  # CORE (added 20:55: part0 in two halves, one per core)
+  part0b) evalpart $2 $H/halfrate/hr_s0,$H/no_stage/h4n_s0 part0b ;;  # CORE
+  merge5)
+    for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
+      python -m jaxclass.evaluate --merge $RUN/part0a-$S,$RUN/part0b-$S,$RUN/part1a-$S,$RUN/part1b-$S,$RUN/part1c-$S \
+        --out $RUN/eval-$S
+    done ;;
   merge4)
     for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1a-$S,$RUN/part1b-$S,$RUN/part1c-$S --out $RUN/eval-$S
@@ -82,3 +89,5 @@ esac
 # Added 20:25 UTC: the rounds slowed (82-89 steps/s): qr_s0 should end ~21:27, qr_s1 ~21:38, too late for the whole
 # evaluation this session. As each round ends: part1c, part1b on core 0, part1a on core 1; part0 (and merge4,
 # check_rules.py) next session.
+# Added 20:55 UTC: the rounds sped up again (s0 ~21:23, s1 ~21:29): once core 0 has done part1c, part1b and core 1
+# part1a, part0 runs as part0a / part0b, one per core, then merge5 and check_rules.py, if that fits this session.
