@@ -72,6 +72,29 @@ def test_closing_episodes_flag():
         train.closing_episodes("-1", TINY)
 
 
+
+def test_resume_keeps_the_closing_table_choice(tmp_path, monkeypatch):
+    """`--closing-episodes 0` at the start holds on `--resume` (which once fell back to auto: 16 episodes per
+    count for a long run); given again it wins; a folder without the record resumes on auto."""
+    from jaxclass.train import cli
+
+    long_run = TINY.with_flags(phases=(Phase(2_000_000, 1, 2),))
+    tables = []
+    monkeypatch.setattr(cli, "_start_jax", lambda *a, **k: None)
+    monkeypatch.setattr(cli, "run", lambda *a, **k: {"stopped": False})
+    monkeypatch.setattr(cli, "closing", lambda config, out, episodes: tables.append(episodes))
+    monkeypatch.setattr(cli, "config_from_args", lambda *a, **k: long_run)
+    monkeypatch.setattr(cli, "_resumed_config", lambda folder, ap: long_run)
+    out = tmp_path / "run"
+    assert cli.main(["--closing-episodes", "0", "--out", str(out)]) == 0
+    assert json.loads((out / train.report.CLOSING_CHOICE).read_text()) == {"episodes": 0} and tables == []
+    assert cli.main(["--resume", str(out)]) == 0 and tables == []
+    assert cli.main(["--resume", str(out), "--closing-episodes", "3"]) == 0 and tables == [3]
+    (out / train.report.CLOSING_CHOICE).write_text("{not json")
+    assert cli.main(["--resume", str(out)]) == 0 and tables == [3, 16]
+    assert cli.main(["--out", str(tmp_path / "auto")]) == 0 and tables == [3, 16, 16]
+    assert train.report.resumed_closing(tmp_path / "auto") == 16
+
 @pytest.mark.slow
 def test_non_finite_loss_stops_and_keeps_last_good_checkpoint(tmp_path, monkeypatch):
     real = train.compiled.step_batch

@@ -14,7 +14,7 @@ continues a run exactly where its last checkpoint left it. The whole config, one
 The run folder holds config.json, metrics.jsonl (one line per update), checkpoint.npz (written
 atomically after every chunk of updates and on Ctrl-C), policy.npz (final parameters; both are
 data-only files, `jaxclass.files`), learning_curve.png and, for runs of 1M steps or more,
-summary.json (the closing table).
+summary.json (the closing table) and closing.json (its size, which `--resume` keeps).
 
 The package, one concern per module:
 - `stages`: the run's stages (distillation, PPO phases) and the keys each starts from;

@@ -21,7 +21,7 @@ from jaxclass.ppo.trainer import check_shards
 from jaxclass.sim import EnvParams
 from jaxclass.sim.classifier import check_observation_files
 from jaxclass.train.loop import CHECKPOINT, NonFiniteLoss, run
-from jaxclass.train.report import closing, closing_episodes
+from jaxclass.train.report import closing, closing_episodes, remember_closing, resumed_closing
 from jaxclass.train_config import FLAT_NAMES, PRESETS, NetworkSettings, TrainConfig, assign_env, assign_net, merge, nest
 
 DESCRIPTION = ("Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|distill|ppo|paper] "
@@ -63,10 +63,11 @@ def make_parser() -> argparse.ArgumentParser:
                     help="set a field of the network's config, e.g. num_heads=8 (repeatable)")
     ap.add_argument("--out", type=Path, help="run folder (default runs/<preset>-<time>)")
     ap.add_argument("--resume", type=Path, help="continue the run in this folder")
-    ap.add_argument("--closing-episodes", default="auto", metavar="N|auto",
+    ap.add_argument("--closing-episodes", default=None, metavar="N|auto",
                     help="episodes per count of the closing table (this run against handcrafted and the shipped "
                          "attention policy at 3, 5, 10 targets, also written to summary.json; jaxclass.closing_table); "
-                         "0: none; auto: 16 for runs of at least 1M env steps, none for shorter ones")
+                         "0: none; auto (the default): 16 for runs of at least 1M env steps, none for shorter ones; "
+                         "--resume keeps the run's first choice unless given again")
     ap.add_argument("--stop-after", type=int, metavar="UPDATES",
                     help="stop after this many updates (checkpointed; continue with --resume), e.g. to fit a time slot")
     par = ap.add_argument_group("processes (docs/training.md, \"Several processes and hosts\")")
@@ -222,8 +223,9 @@ def main(argv: list[str] | None = None) -> int:
     else:
         config = config_from_args(args, ap, check_teacher=False)  # loading a teacher would start JAX
         out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
+    saved = resumed_closing(out) if resume and args.closing_episodes is None else None
     try:
-        episodes = closing_episodes(args.closing_episodes, config)
+        episodes = saved if saved is not None else closing_episodes(args.closing_episodes or "auto", config)
     except ValueError as err:
         ap.error(str(err))
     if args.local_processes > 1:
@@ -234,6 +236,8 @@ def main(argv: list[str] | None = None) -> int:
         return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),
                                   args.local_processes, folder=str(out))
     _start_jax(args, ap, config, job, check_teacher=not resume)
+    if not resume and jax.process_index() == 0:
+        remember_closing(out, episodes)
     try:
         result = run(config, out, resume, stop_after=args.stop_after)
     except checkpoint.ArtifactError as err:  # a checkpoint of another configuration

@@ -4,6 +4,7 @@ shipped attention policy, `jaxclass.closing_table`)."""
 
 from __future__ import annotations
 
+import json
 import os
 import time
 import warnings
@@ -103,6 +104,24 @@ def plot_learning_curve(rows: list[dict], path: Path, config) -> None:
     fig.savefig(tmp, dpi=100)
     plt.close(fig)
     os.replace(tmp, path)
+
+
+CLOSING_CHOICE = "closing.json"  # the run folder's record of its closing-table size, for --resume
+
+
+def remember_closing(out: Path, episodes: int) -> None:
+    """Record a new run's closing-table size in its folder, so that `--resume` keeps it (atomic write)."""
+    out.mkdir(parents=True, exist_ok=True)
+    files.write_text(out / CLOSING_CHOICE, json.dumps({"episodes": int(episodes)}))
+
+
+def resumed_closing(out: Path) -> int | None:
+    """The closing-table size a resumed run was started with (None: a folder written before it was recorded)."""
+    try:
+        n = json.loads((out / CLOSING_CHOICE).read_text())["episodes"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    return n if isinstance(n, int) and 0 <= n <= 10_000 else None
 
 
 def closing_episodes(text: str, config) -> int:
