@@ -91,3 +91,7 @@ esac
 # check_rules.py) next session.
 # Added 20:55 UTC: the rounds sped up again (s0 ~21:23, s1 ~21:29): once core 0 has done part1c, part1b and core 1
 # part1a, part0 runs as part0a / part0b, one per core, then merge5 and check_rules.py, if that fits this session.
+# Added 21:33 UTC: qr_s0 ended 21:16, qr_s1 21:24 (both resumed runs also printed a 16-episode closing table: --resume
+# did not keep --closing-episodes 0, fixed since in jaxclass.train; it changes no number here). Evaluated 21:16-21:31
+# (part1c, part1b on core 0; part1a, then part0a / part0b one per core), merge5, check_rules.py (rules_output.txt):
+# (a) +1.50 / +0.28 at 20 / 40 cv fails at 40 -> attention_exit stays. The curve: qr - hr -0.52 / +0.04 cv.
