@@ -7,6 +7,7 @@ and the free-text note: how it was trained, e.g. alongside which other runs).
 """
 
 import argparse
+import gzip
 import json
 import os
 import platform
@@ -23,6 +24,13 @@ from jaxclass.files import ArtifactError  # noqa: E402
 from jaxclass.policies import load_policy, save_policy  # noqa: E402
 from jaxclass.sim import EnvParams  # noqa: E402
 from jaxclass.train_config import TrainConfig  # noqa: E402
+
+
+def metrics_text(run: Path) -> str:
+    """A run folder's metrics.jsonl, or metrics.jsonl.gz as committed run folders under docs/results keep it."""
+    if (run / "metrics.jsonl").exists() or not (run / "metrics.jsonl.gz").exists():
+        return (run / "metrics.jsonl").read_text()
+    return gzip.decompress((run / "metrics.jsonl.gz").read_bytes()).decode()
 
 
 def main(argv=None) -> int:
@@ -45,7 +53,7 @@ def main(argv=None) -> int:
         saved.append({"network": network, "params": params, "obs_dim": files.read_meta(run / files.POLICY_FILE)["obs_dim"]})
         # the settings tree (a flat config.json of the earlier format read as one)
         configs.append(TrainConfig.from_dict(json.loads((run / "config.json").read_text())).to_dict())
-        curves.append([json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()])
+        curves.append([json.loads(line) for line in metrics_text(run).splitlines()])
     # a run's seed, and which warm start it began from (init_from: a shipped policy or a run folder,
     # init_seed: which of its seeds), may differ
     warm = ("init_seed", "init_from")

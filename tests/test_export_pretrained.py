@@ -74,6 +74,21 @@ def test_a_warm_start_from_a_local_run_folder_is_blanked(tmp_path, shipped_here)
     assert card["run_init_from"] == [str(start)] * 2 and card["run_init_seeds"] == [0, 1]
 
 
+def test_a_committed_run_folder_with_gzipped_metrics_exports(tmp_path, shipped_here):
+    """Run folders committed under docs/results keep metrics.jsonl.gz: the card's curve is read from it."""
+    import gzip
+    runs = [tmp_path / f"s{s}" for s in (0, 1)]
+    for s, run in enumerate(runs):
+        _run_folder(run, "lstm", 900 + s)
+        metrics = run / "metrics.jsonl"
+        (run / "metrics.jsonl.gz").write_bytes(gzip.compress(metrics.read_bytes()))
+        metrics.unlink()
+    export_pretrained.main([*map(str, runs), "z"])
+    card = json.loads((shipped_here / "z.json").read_text())
+    per_update = TrainConfig().ppo.num_envs * TrainConfig().ppo.rollout_steps
+    assert card["env_steps"] == 2 * per_update and card["train_wall_s"] == pytest.approx(2 * per_update / 1000.0, abs=0.1)
+
+
 def test_runs_that_differ_in_more_than_their_seed_are_refused(tmp_path, shipped_here):
     _run_folder(tmp_path / "a", "lstm", 1)
     _run_folder(tmp_path / "b", "deepsets", 2)
