@@ -31,3 +31,7 @@ case "$1" in
       python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
+# Added 22:32 UTC: part0 and part1 ran 22:16-22:26 (both cores, then round7's training started on each). RESULT
+# (rules_output.txt): r6 2-seed mean 81.52 / 54.54 cv vs attention_exit 80.50 / 53.53: (a) +1.02 / +1.01 passes, (b)
+# sf +0.76 / +1.16, (c), (d) hold (lone 1-3 of 800); qr 81.26 / 53.97: (a) +0.76 / +0.44 fails. SHIP: attention_exit
+# is now round6/r6_s0 / r6_s1 (scripts/export_pretrained.py; the previous weights in previous_attention_exit/).
