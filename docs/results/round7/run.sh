@@ -49,3 +49,8 @@ case "$1" in
       python -m jaxclass.evaluate --merge $NM/eval-$S,$RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
     done ;;
 esac
+# Added 23:55 UTC: both rounds ran 22:26-23:49 / 23:51 from r6_sS (74-109 labelled steps/s per core, one session),
+# evaluated 23:49-23:54. nearmiss/ had shipped r6, so the rule is against r6's 2-seed mean row (`check_rules.py DIR
+# r6`). RESULT (rules_output.txt): r7 2-seed mean 81.47 / 55.16 cv vs r6 (attention_exit) 81.52 / 54.54: (a) -0.05 /
+# +0.61 fails; (b) sf +0.21 / +0.45, (c), (d) hold (lone 1-3 of 800) -> attention_exit stays (r6). Run folders
+# committed without their checkpoints (metrics gzipped).
