@@ -16,3 +16,6 @@ for C in 0 1; do
     --dynamics constant_velocity --out $RUN/t$N > $RUN/t$N.log 2>&1 &
 done
 wait
+# Added 00:09 UTC (2026-12-25): ran 23:55-00:09 beside a clean-clone CI check, against attention_exit = round6's r6_sS
+# (round7 did not ship). RESULT: 20 targets search 88.33 +- 1.1 vs attention_exit 81.58 +- 1.0 (+6.75); 40 targets
+# 65.33 +- 0.7 vs 52.25 +- 0.7 (+13.08) -> the search bar holds against the shipped weights.
