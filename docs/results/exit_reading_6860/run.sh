@@ -20,3 +20,6 @@ wait
 for S in constant_velocity social_forces one-constant_velocity one-social_forces; do
   python -m jaxclass.evaluate --merge $RUN/part0-$S,$RUN/part1-$S --out $RUN/eval-$S
 done
+# Added 00:10 UTC, while it runs, nothing of it looked at: how the issue reads it. The issue's bar (80 / 50 at 20 / 40
+# cv) is called met by the shipped weights if the episode-weighted mean of the two sets that did not choose them
+# (6852: 120 episodes, 80.67 / 54.81; 6860: 240) is at least 80 / 50.
