@@ -23,3 +23,8 @@ done
 # Added 00:10 UTC, while it runs, nothing of it looked at: how the issue reads it. The issue's bar (80 / 50 at 20 / 40
 # cv) is called met by the shipped weights if the episode-weighted mean of the two sets that did not choose them
 # (6852: 120 episodes, 80.67 / 54.81; 6860: 240) is at least 80 / 50.
+# Added 00:17 UTC: ran 00:09-00:16 beside a clean-clone CI check. RESULT (eval-*/results.md): r6_s0 / r6_s1 cv 80.35
+# / 55.12 and 79.75 / 53.85 at 20 / 40, 2-seed mean 80.05 / 54.49 (sf 88.79 / 62.74); lone 0 / 0 of 800 cv, 2 / 2
+# sf. With set 6852 (80.67 / 54.81, 120 episodes), the episode-weighted mean of the two sets that did not choose them:
+# 80.26 / 54.60 -> the issue's bar (80 / 50) is called met, at 20 targets by about 0.3 (the mean's s.e.
+# at 20 about 0.45, from the sd of 120-episode sets, 0.79).
