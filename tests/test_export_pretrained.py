@@ -1,6 +1,7 @@
 """scripts/export_pretrained.py: run folders become one shipped policy whose card can be loaded again."""
 
 import dataclasses
+import gzip
 import json
 from pathlib import Path
 
@@ -76,7 +77,6 @@ def test_a_warm_start_from_a_local_run_folder_is_blanked(tmp_path, shipped_here)
 
 def test_a_committed_run_folder_with_gzipped_metrics_exports(tmp_path, shipped_here):
     """Run folders committed under docs/results keep metrics.jsonl.gz: the card's curve is read from it."""
-    import gzip
     runs = [tmp_path / f"s{s}" for s in (0, 1)]
     for s, run in enumerate(runs):
         _run_folder(run, "lstm", 900 + s)
