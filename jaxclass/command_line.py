@@ -1,5 +1,6 @@
-"""What the `evaluate` and `render` command lines share: one usage error, the episode flags
-(dynamics, drone, `--env`, observation model, team size) and the drone names.
+"""What the command lines share: the argument parser with one-line errors, one usage error, the
+episode flags of `evaluate` and `render` (dynamics, drone, `--env`, observation model, team size)
+and the drone names.
 
 `--drone` takes `EnvParams.drone_model`'s values ("first_order", "quadrotor"); "mpc", the
 earlier name of the MPC-flown quadrotor, is kept as an alias."""
@@ -7,7 +8,9 @@ earlier name of the MPC-flown quadrotor, is kept as an alias."""
 from __future__ import annotations
 
 import argparse
+import sys
 
+from jaxclass.files import WriteError, write_error
 from jaxclass.sim.params import DRONE_MODELS
 
 DRONE_ALIASES = {"mpc": "quadrotor"}  # old --drone name -> EnvParams.drone_model
@@ -15,6 +18,21 @@ DRONE_ALIASES = {"mpc": "quadrotor"}  # old --drone name -> EnvParams.drone_mode
 
 class UsageError(ValueError):
     """A command-line value outside its allowed range: the command exits 2 with its message."""
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse whose errors are one line, `PROG: error: MESSAGE (see PROG --help)`, exit 2, without
+    the usage block first (train's is ~30 lines that hide the one that matters)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def write_failed(prog: str, err: OSError, where) -> int:
+    """Report an output that could not be written (`where`: the file or folder being written) as one
+    line and return the exit status for it (`WriteError.EXIT_CODE`)."""
+    print(f"{prog}: error: {write_error(where, err)}", file=sys.stderr)
+    return WriteError.EXIT_CODE
 
 
 def drone_model(choice: str | None, default: str) -> str:

@@ -7,13 +7,13 @@ The quickest look at the simulator (no training); the README's main job is `pyth
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 
 import jax
 import numpy as np
 
+from jaxclass.command_line import ArgumentParser
 from jaxclass.policies import handcrafted, random_policy
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams
@@ -29,7 +29,7 @@ def _summary(name: str, stats: dict, seconds: float, params: EnvParams) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m jaxclass.demo", description=__doc__.splitlines()[0])
+    ap = ArgumentParser(prog="python -m jaxclass.demo", description=__doc__.splitlines()[0])
     ap.add_argument("--episodes", type=int, default=256, help="episodes per policy (default 256)")
     ap.add_argument("--targets", type=int, default=12, help="max targets per episode, 1..100 (default 12)")
     ap.add_argument("--seed", type=int, default=0)

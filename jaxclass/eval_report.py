@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from jaxclass import files
 from jaxclass.command_line import UsageError
 from jaxclass.sim import EnvParams
 
@@ -76,8 +77,8 @@ def write_outputs(results: dict, out: Path) -> None:
     import matplotlib.pyplot as plt
 
     out.mkdir(parents=True, exist_ok=True)
-    (out / "results.json").write_text(json.dumps(results, indent=1))
-    (out / "results.md").write_text("\n".join(results_tables(results)))
+    files.write_text(out / "results.json", json.dumps(results, indent=1))
+    files.write_text(out / "results.md", "\n".join(results_tables(results)))
     for key, label in (("pct_classified_at_t", "classified"), ("pct_correct_at_t", "classified right")):
         if not all(key in c for by_dyn in results["methods"].values() for cells in by_dyn.values()
                    for c in cells.values()):
@@ -96,8 +97,10 @@ def write_outputs(results: dict, out: Path) -> None:
             ax.set_ylim(0, 100)
             ax.grid(alpha=0.3)
         axes[0][0].legend()
-        fig.savefig(out / f"{key.replace('_at_t', '')}_vs_targets.png", dpi=100)
-        plt.close(fig)
+        try:
+            files.atomic_save(out / f"{key.replace('_at_t', '')}_vs_targets.png", lambda tmp: fig.savefig(tmp, dpi=100))
+        finally:
+            plt.close(fig)
     n30 = 30 if 30 in results["targets"] else max(results["targets"])
     for key, label, fname in (("observed_over_time", "unclassified targets observed simultaneously",
                                "simultaneous_observations"),
@@ -116,5 +119,7 @@ def write_outputs(results: dict, out: Path) -> None:
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
         axes[0][0].legend()
-        fig.savefig(out / f"{fname}_{n30}_targets.png", dpi=100)
-        plt.close(fig)
+        try:
+            files.atomic_save(out / f"{fname}_{n30}_targets.png", lambda tmp: fig.savefig(tmp, dpi=100))
+        finally:
+            plt.close(fig)

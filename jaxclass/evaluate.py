@@ -27,7 +27,6 @@ those two.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 import time
@@ -38,7 +37,8 @@ import jax
 import numpy as np
 
 from jaxclass import host_heap, settings
-from jaxclass.command_line import UsageError, add_episode_arguments, check_drones, drone_model
+from jaxclass.command_line import (ArgumentParser, UsageError, add_episode_arguments, check_drones, drone_model,
+                                   write_failed)
 from jaxclass.eval_report import GRID_KEYS, merge_results, results_tables, write_outputs  # noqa: F401 (public here)
 from jaxclass.files import ArtifactError
 from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
@@ -157,8 +157,8 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
     return results
 
 
-def _parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m jaxclass.evaluate", description=__doc__.split("\n\n")[0])
+def _parser() -> ArgumentParser:
+    ap = ArgumentParser(prog="python -m jaxclass.evaluate", description=__doc__.split("\n\n")[0])
     ap.add_argument("--policy", default="random,handcrafted",
                     help="built-in or shipped names or run folders, comma-separated (a run folder is named by "
                     "its folder name, or as many path parts as tell it from the others: a symlink names a run)")
@@ -237,7 +237,10 @@ def main(argv: list[str] | None = None) -> int:
             results = _evaluated(args)
     except (UsageError, PolicySpecError, ArtifactError) as err:  # ArtifactError: a pose library or CNN weights file
         ap.error(str(err))
-    write_outputs(results, args.out)
+    try:
+        write_outputs(results, args.out)
+    except OSError as err:  # a full or read-only disk: one line, no temporary file left (jaxclass.files)
+        return write_failed(ap.prog, err, args.out)
     print(f"merged {count} results into {args.out}/results.json, results.md and figures" if args.merge
           else f"wrote {args.out}/results.json, results.md and figures")
     return 0

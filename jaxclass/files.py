@@ -6,7 +6,8 @@ read with `allow_pickle=False`, so loading a file never runs code from it (a pic
 JSON metadata entry that holds the tree's structure; `load_tree` rebuilds the tree from a template
 made from the same config and checks structure and every shape, and any unreadable, truncated or
 mismatched file gives one `ArtifactError` line. `atomic_write` is the one temporary-file, fsync,
-rename helper: a crash or Ctrl-C mid-write leaves the previous file intact.
+rename helper: a crash or Ctrl-C mid-write leaves the previous file intact, and a failed write (a
+full or read-only disk) removes its temporary file and raises `WriteError`, one line naming the file.
 """
 
 from __future__ import annotations
@@ -30,15 +31,78 @@ class ArtifactError(ValueError):
     """A file that cannot be loaded: missing, not ours, truncated, corrupted, or of another config."""
 
 
+class WriteError(OSError):
+    """A file that could not be written (full disk, read-only or missing folder, no permission):
+    its message names the file and the cause in one line; the file's previous version is intact."""
+
+    EXIT_CODE = 74  # the command lines' exit status for it (sysexits.h EX_IOERR): retry once the disk is fixed
+
+    def __str__(self) -> str:
+        return self.strerror or super().__str__()
+
+
+def write_error(path: str | os.PathLike, err: OSError) -> WriteError:
+    """`err` (raised while writing `path`) as one `WriteError` line: "could not write PATH: No space left on device"."""
+    if isinstance(err, WriteError):
+        return err
+    return WriteError(err.errno, f"could not write {path}: {err.strerror or err}")
+
+
 def atomic_write(path: str | os.PathLike, write: Callable) -> None:
-    """`write(f)` into a temporary file beside `path`, fsync, then rename it over `path`."""
+    """`write(f)` into a temporary file beside `path`, fsync, then rename it over `path`. On any
+    failure (an OSError becomes `WriteError`, an interrupt stays one) the temporary file is removed
+    and `path` keeps its previous content."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "wb") as f:
-        write(f)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    try:
+        with open(tmp, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException as err:
+        tmp.unlink(missing_ok=True)
+        if isinstance(err, OSError):
+            raise write_error(path, err) from None
+        raise
+
+
+def atomic_save(path: str | os.PathLike, save: Callable) -> None:
+    """`save(tmp)` writes a file at the path it is given (a figure, an animation: writers that pick the format
+    from the suffix); it goes to a temporary name with `path`'s suffix, then is renamed over `path`. On any
+    failure the temporary file is removed (an OSError becomes `WriteError`)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+    try:
+        save(tmp)
+        os.replace(tmp, path)
+    except BaseException as err:
+        tmp.unlink(missing_ok=True)
+        if isinstance(err, OSError):
+            raise write_error(path, err) from None
+        raise
+
+
+def append_text(path: str | os.PathLike, text: str) -> None:
+    """Append `text` to `path`; where the write fails part-way the file is cut back to its previous
+    length (no half line is left), and the failure is a `WriteError`."""
+    path, data = Path(path), text.encode()
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+    except OSError as err:
+        raise write_error(path, err) from None
+    try:
+        size = os.fstat(fd).st_size
+        try:
+            while data:
+                data = data[os.write(fd, data):]
+        except BaseException as err:
+            os.ftruncate(fd, size)
+            if isinstance(err, OSError):
+                raise write_error(path, err) from None
+            raise
+    finally:
+        os.close(fd)
 
 
 def write_text(path: str | os.PathLike, text: str) -> None:

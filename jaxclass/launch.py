@@ -157,9 +157,10 @@ def _wait_after_interrupt(procs, grace_s: float = 30.0) -> None:
             p.kill()
 
 
-def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train", folder: str = "RUN_FOLDER") -> int:
-    """Run `python -m module argv --coordinator ... --process-id i` for i < n on this machine; `folder` (the run
-    folder) is named in the resume command printed when one fails."""
+def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train", folder: str = "RUN_FOLDER",
+                env: dict | None = None) -> int:
+    """Run `python -m module argv --coordinator ... --process-id i` for i < n on this machine (in environment
+    `env`, default this process's); `folder` (the run folder) is named in the resume command printed when one fails."""
     address = f"127.0.0.1:{free_port()}"
     shares = core_shares(n)
     procs, logs = [], []
@@ -171,7 +172,7 @@ def spawn_local(argv: list[str], n: int, module: str = "jaxclass.train", folder:
             logs.append(log)
             # no preexec_fn: forking a process whose JAX runtime has started threads is unsafe; the
             # child pins itself (--cpu-cores) before starting its own
-            procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT if log else None))
+            procs.append(subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT if log else None, env=env))
         while (code := _first_failure(procs, logs, folder)) is None:
             time.sleep(0.2)
         return code

@@ -9,7 +9,6 @@ an MP4 when the name ends in .mp4 and ffmpeg is installed.
 
 from __future__ import annotations
 
-import argparse
 import shutil
 import sys
 from pathlib import Path
@@ -17,7 +16,9 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from jaxclass.command_line import UsageError, add_episode_arguments, check_drones, drone_model
+from jaxclass.command_line import (ArgumentParser, UsageError, add_episode_arguments, check_drones, drone_model,
+                                   write_failed)
+from jaxclass import files
 from jaxclass.files import ArtifactError
 from jaxclass.policies.by_name import PolicySpecError, command_line_env, resolve_policies
 from jaxclass.policies.sequential import as_stateful
@@ -108,18 +109,29 @@ def animate(states: list, params: EnvParams, out: Path, fps: int = 8, stride: in
         draw = lambda i: draw_top_down(ax, states[i], params)
 
     anim = FuncAnimation(fig, draw, frames=len(states))
-    if out.suffix.lower() == ".mp4":
-        if shutil.which("ffmpeg") is None:
-            raise UsageError("--out .mp4 needs ffmpeg; use a .gif name")
-        anim.save(out, writer=FFMpegWriter(fps=fps), dpi=dpi)
-    else:
-        anim.save(out, writer=PillowWriter(fps=fps), dpi=dpi)
-    plt.close(fig)
+    if out.suffix.lower() == ".mp4" and shutil.which("ffmpeg") is None:
+        raise UsageError("--out .mp4 needs ffmpeg; use a .gif name")
+    writer = FFMpegWriter(fps=fps) if out.suffix.lower() == ".mp4" else PillowWriter(fps=fps)
+    try:  # a full disk leaves no half-written file beside the previous one
+        files.atomic_save(out, lambda tmp: anim.save(tmp, writer=writer, dpi=dpi))
+    finally:
+        plt.close(fig)
     return len(states)
 
 
+def _check_output_flags(args) -> None:
+    """--out's format, --stride, --fps, --dpi in range (UsageError naming the flag)."""
+    if args.out.suffix.lower() not in OUT_SUFFIXES:
+        raise UsageError(f"--out must name a {' or '.join(OUT_SUFFIXES)} file, got {str(args.out)!r}")
+    if args.out.suffix.lower() == ".mp4" and shutil.which("ffmpeg") is None:
+        raise UsageError("--out .mp4 needs ffmpeg; use a .gif name")
+    for name, lo, hi in (("stride", 1, 1000), ("fps", 1, 120), ("dpi", 20, 600)):
+        if not lo <= getattr(args, name) <= hi:
+            raise UsageError(f"--{name} must be in [{lo}, {hi}], got {getattr(args, name)}")
+
+
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m jaxclass.render", description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(prog="python -m jaxclass.render", description=__doc__.split("\n\n")[0])
     ap.add_argument("--policy", default="handcrafted", help="a built-in or shipped name, or a run folder")
     ap.add_argument("--targets", type=int, default=10)
     add_episode_arguments(ap, dynamics_help="default: the trained policy's (constant_velocity with none recorded)",
@@ -134,13 +146,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dpi", type=int, default=100)
     args = ap.parse_args(argv)
     try:
-        if args.out.suffix.lower() not in OUT_SUFFIXES:
-            raise UsageError(f"--out must name a {' or '.join(OUT_SUFFIXES)} file, got {str(args.out)!r}")
-        if args.out.suffix.lower() == ".mp4" and shutil.which("ffmpeg") is None:
-            raise UsageError("--out .mp4 needs ffmpeg; use a .gif name")
-        for name, lo, hi in (("stride", 1, 1000), ("fps", 1, 120), ("dpi", 20, 600)):
-            if not lo <= getattr(args, name) <= hi:
-                raise UsageError(f"--{name} must be in [{lo}, {hi}], got {getattr(args, name)}")
+        _check_output_flags(args)
         named = resolve_policies(args.policy)
         if len(named) != 1:
             raise UsageError("--policy: give exactly one policy")
@@ -166,6 +172,8 @@ def main(argv: list[str] | None = None) -> int:
         frames = animate(states, params, args.out, args.fps, args.stride, args.dpi)
     except (UsageError, PolicySpecError, ArtifactError) as err:  # ArtifactError: a pose library or CNN weights file
         ap.error(str(err))
+    except OSError as err:  # a full or read-only disk: one line, no temporary file left (jaxclass.files)
+        return write_failed(ap.prog, err, args.out)
     print(f"wrote {args.out} ({frames} frames, {len(states) - 1} steps)")
     return 0
 

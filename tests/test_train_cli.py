@@ -84,7 +84,7 @@ def test_resume_keeps_the_closing_table_choice(tmp_path, monkeypatch):
     monkeypatch.setattr(cli, "run", lambda *a, **k: {"stopped": False})
     monkeypatch.setattr(cli, "closing", lambda config, out, episodes: tables.append(episodes))
     monkeypatch.setattr(cli, "config_from_args", lambda *a, **k: long_run)
-    monkeypatch.setattr(cli, "_resumed_config", lambda folder, ap: long_run)
+    monkeypatch.setattr(cli, "_resumed_config", lambda folder, ap: (long_run, {}))
     out = tmp_path / "run"
     assert cli.main(["--closing-episodes", "0", "--out", str(out)]) == 0
     assert json.loads((out / train.report.CLOSING_CHOICE).read_text()) == {"episodes": 0} and tables == []
@@ -122,11 +122,16 @@ def _cli(*args):
     (["--phases", "100:5:2"], "Phase.min_targets must be in [1, max_targets=2]"),
     (["--gamma", "1.5"], "PPOConfig.gamma"),
     (["--resume", "/nonexistent/run"], "--resume"),
+    (["--network", "attention", "--net", "init_from=nosuch"], "init_from must be a shipped policy"),
+    (["--cpu-devices", "zero"], "--cpu-devices must be auto or an int"),
 ])
 def test_cli_errors_exit_2(args, needle):
+    """Every bad input: exit 2 and one line, `prog: error: ... (see prog --help)`, no usage block."""
     p = _cli(*args)
     assert p.returncode == 2, p.stderr
     assert needle in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1, p.stderr
+    assert p.stderr.startswith("python -m jaxclass.train: error: ") and "--help)" in p.stderr
 
 
 def test_cli_config_file_and_flags(tmp_path):

@@ -64,7 +64,10 @@ def search_policies(search_texts: list[str] = (), prior: str | None = None) -> N
 def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str | None = None) -> list[NamedPolicy]:
     """Comma-separated names -> one `NamedPolicy` each, in order (`search` with its
     `--search FIELD=VALUE` settings, around `search_prior`)."""
-    names = [s for s in spec.split(",") if s]
+    names = [s.strip() for s in spec.split(",")]
+    if spec.strip() and "" in names:
+        raise PolicySpecError(f"--policy: an empty name in {spec!r} (two commas in a row, or one at an end)")
+    names = [s for s in names if s]
     if search_texts and SEARCH not in names:
         raise PolicySpecError("--search sets the search's fields: add 'search' to --policy")
     if search_prior is not None and SEARCH not in names:

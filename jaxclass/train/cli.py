@@ -1,6 +1,10 @@
 """The command line of `python -m jaxclass.train`: flags, the run's config assembled from them
 (preset < --config file < flags < --env / --net, once), checks that exit 2 with the field
-and its allowed range, then processes and devices, the run and its closing table."""
+and its allowed range, then the run folder claimed (`run_folder`: never trained over, one process
+at a time), processes and devices (a resumed run on the layout it recorded), the run and its
+closing table. Exit status: 0 done, 2 bad input, 74 an output could not be written (full or
+read-only disk: the last good checkpoint is kept), 130 / 143 stopped by SIGINT / SIGTERM
+(checkpointed; continue with --resume), 1 a non-finite loss."""
 
 from __future__ import annotations
 
@@ -15,12 +19,16 @@ from pathlib import Path
 import jax
 
 from jaxclass import host_heap, launch, settings
+from jaxclass.command_line import ArgumentParser
+from jaxclass.files import WriteError, write_error
 from jaxclass.policies import teacher_policy
 from jaxclass.ppo import Phase, checkpoint
 from jaxclass.ppo.trainer import check_shards
 from jaxclass.sim import EnvParams
 from jaxclass.sim.classifier import check_observation_files
+from jaxclass.train import run_folder
 from jaxclass.train.loop import CHECKPOINT, NonFiniteLoss, run
+from jaxclass.train.warm_start import check_init_from
 from jaxclass.train.report import closing, closing_episodes, remember_closing, resumed_closing
 from jaxclass.train_config import FLAT_NAMES, PRESETS, NetworkSettings, TrainConfig, assign_env, assign_net, merge, nest
 
@@ -49,9 +57,18 @@ def _parse_bool(text: str) -> bool:
     raise argparse.ArgumentTypeError(f"expected true or false, got {text!r}")
 
 
+class _Help(argparse.HelpFormatter):
+    """Help that names a flag's default only where it has one (not "(default: None)" on every setting)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default not in (None, False, [], argparse.SUPPRESS) and "%(default)" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+
 def make_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="python -m jaxclass.train", description=DESCRIPTION,
-                                 formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    ap = ArgumentParser(prog="python -m jaxclass.train", description=DESCRIPTION, formatter_class=_Help)
     ap.add_argument("--preset", choices=sorted(PRESETS), default="default")
     ap.add_argument("--config", type=Path, help="JSON file of TrainConfig settings: {\"ppo\": {...}, \"env\": {...}, "
                                                 "\"network\": {\"name\": ..., \"config\": {...}}, \"distill\": {...}, "
@@ -61,8 +78,12 @@ def make_parser() -> argparse.ArgumentParser:
                          "(repeatable; target counts come from --phases)")
     ap.add_argument("--net", action="append", default=[], metavar="FIELD=VALUE",
                     help="set a field of the network's config, e.g. num_heads=8 (repeatable)")
-    ap.add_argument("--out", type=Path, help="run folder (default runs/<preset>-<time>)")
-    ap.add_argument("--resume", type=Path, help="continue the run in this folder")
+    ap.add_argument("--out", type=Path, help="run folder (default runs/<preset>-<time>, a new folder); one that "
+                                             "holds a run is refused (--resume or --overwrite)")
+    ap.add_argument("--overwrite", action="store_true",
+                    help="where --out holds a run, move it aside whole (to OUT.replaced-<time>) and start afresh")
+    ap.add_argument("--resume", type=Path, help="continue the run in this folder, on the device and process "
+                                                "layout it recorded (bit-identical to an uninterrupted run)")
     ap.add_argument("--closing-episodes", default=None, metavar="N|auto",
                     help="episodes per count of the closing table (this run against handcrafted and the shipped "
                          "attention policy at 3, 5, 10 targets, also written to summary.json; jaxclass.closing_table); "
@@ -71,11 +92,13 @@ def make_parser() -> argparse.ArgumentParser:
     ap.add_argument("--stop-after", type=int, metavar="UPDATES",
                     help="stop after this many updates (checkpointed; continue with --resume), e.g. to fit a time slot")
     par = ap.add_argument_group("processes (docs/training.md, \"Several processes and hosts\")")
-    par.add_argument("--local-processes", type=int, default=1,
-                     help="start this many processes on this machine, each on its own share of the CPU cores")
-    par.add_argument("--cpu-devices", default="auto", metavar="N|auto",
-                     help="XLA CPU devices in this process, the environments split over them; auto: one per core "
-                          "that divides num_envs and minibatch_size")
+    par.add_argument("--local-processes", type=int,
+                     help="start this many processes on this machine, each on its own share of the CPU cores "
+                          "(default 1; with --resume, the run's recorded number)")
+    par.add_argument("--cpu-devices", metavar="N|auto",
+                     help="XLA CPU devices in this process, the environments split over them; auto (the default for "
+                          "a new run): one per core that divides num_envs and minibatch_size; with --resume the "
+                          "default is the run's recorded layout")
     par.add_argument("--cpu-cores", metavar="LIST", help="pin this process to these CPU cores, e.g. 0 or 0,2-3")
     par.add_argument("--coordinator", help=f"HOST:PORT of process 0 of a multi-process job (or ${launch.ENV_COORDINATOR})")
     par.add_argument("--num-processes", type=int, help=f"processes in the job (or ${launch.ENV_NUM_PROCESSES})")
@@ -133,6 +156,7 @@ def config_from_args(args, ap, check_teacher: bool = True) -> TrainConfig:
             net_config = assign_net(net_config, text)
         config = TrainConfig.from_dict(dict(config, env=env.to_dict(),
                                             network={"name": net.name, "config": settings.to_dict(net_config)}))
+        check_init_from(config.network.config)
         if config.distill.teacher and check_teacher:
             teacher_policy(config.distill.teacher, config.distill.teacher_settings)  # a clear error now, not after compiling
         return config
@@ -148,9 +172,9 @@ def _check_flags(args, ap):
         ap.error(str(err))
     if args.stop_after is not None and args.stop_after < 1:
         ap.error(f"--stop-after must be at least 1, got {args.stop_after}")
-    if not 1 <= args.local_processes <= 1024:
+    if args.local_processes is not None and not 1 <= args.local_processes <= 1024:
         ap.error(f"--local-processes must be in [1, 1024], got {args.local_processes}")
-    if args.local_processes > 1 and job is not None:
+    if (args.local_processes or 1) > 1 and job is not None:
         ap.error("--local-processes starts its own job; do not combine it with --coordinator/--num-processes")
     if args.cpu_cores is not None:
         try:
@@ -169,7 +193,8 @@ def saved_run_config(data) -> TrainConfig:
     return config
 
 
-def _resumed_config(folder: Path, ap) -> TrainConfig:
+def _resumed_config(folder: Path, ap) -> tuple[TrainConfig, dict]:
+    """The run's config and its checkpoint's metadata (exit 2 where the folder holds no run)."""
     if not (folder / "config.json").exists():
         ap.error(f"--resume {folder}: no config.json there (not a run folder)")
     try:
@@ -177,14 +202,50 @@ def _resumed_config(folder: Path, ap) -> TrainConfig:
     except (ValueError, TypeError, json.JSONDecodeError) as err:
         ap.error(f"--resume {folder}: {err}")
     try:
-        checkpoint.read_meta(folder / CHECKPOINT)
+        meta = checkpoint.read_meta(folder / CHECKPOINT)
     except checkpoint.ArtifactError as err:
         ap.error(f"--resume: {err}")
-    return config
+    return config, meta
+
+
+def _recorded_layout(meta: dict) -> tuple[int, int | None, str | None]:
+    """(processes, devices in all, backend) a checkpoint was written on (None: not recorded, before 2026-12-25)."""
+    return int(meta.get("processes", 1)), meta.get("devices"), meta.get("backend")
+
+
+def _layout_given(args, job) -> bool:
+    return args.cpu_devices is not None or args.local_processes is not None or job is not None
+
+
+def _follow_recorded_layout(args, meta: dict) -> None:
+    """A bare --resume continues on the layout the run recorded: its processes and devices per process."""
+    processes, devices, _ = _recorded_layout(meta)
+    if args.local_processes is None and processes > 1:
+        args.local_processes = processes
+    if args.cpu_devices is None and devices:
+        args.cpu_devices = str(max(1, devices // processes))
+
+
+def _check_resumed_layout(args, ap, meta: dict, job, given: bool) -> None:
+    """After JAX started: the layout now against the recorded one. A difference the user asked for is said
+    in one line (the numerics will differ); one that came unasked (another backend, XLA_FLAGS) exits 2."""
+    processes, devices, backend = _recorded_layout(meta)
+    now = (jax.process_count(), jax.device_count(), jax.default_backend())
+    then = (processes, devices or now[1], backend or now[2])
+    if now == then:
+        return
+    what = "{} process(es), {} {} device(s)"
+    if not given:
+        ap.error(f"--resume {args.resume}: the run was trained on {what.format(*then)}, this machine gives "
+                 f"{what.format(*now)}; pass --cpu-devices N (and --local-processes) to continue on another layout "
+                 "(its numerics will differ from the uninterrupted run's)")
+    if jax.process_index() == 0:
+        print(f"note: the run was trained on {what.format(*then)} and continues on {what.format(*now)}: its "
+              "numerics will differ from the uninterrupted run's", file=sys.stderr, flush=True)
 
 
 def _request_devices(args, ap, config) -> None:
-    if args.cpu_devices == "auto":
+    if args.cpu_devices in (None, "auto"):
         launch.request_cpu_devices(launch.auto_cpu_devices(config.ppo.num_envs, config.ppo.minibatch_size))
         return
     try:
@@ -211,43 +272,81 @@ def _start_jax(args, ap, config, job, check_teacher: bool) -> None:
         ap.error(str(err))
 
 
+def _claim_folder(args, ap, resume: bool, writer: bool) -> Path:
+    """The run folder, locked by the process that writes it (exit 2 where it holds another run or is in use)."""
+    try:
+        if resume:
+            out = args.resume
+        elif args.out is None:
+            base = Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
+            out = run_folder.new_folder(base) if writer else base
+        else:
+            out = args.out
+        if writer:
+            moved = None if resume else run_folder.claim(out, overwrite=args.overwrite)
+            run_folder.lock(out)
+            if moved is not None:
+                print(f"--overwrite: the run that was in {out} is now in {moved}", file=sys.stderr, flush=True)
+        return out
+    except run_folder.RunFolderError as err:
+        ap.error(str(err))
+    except OSError as err:
+        ap.error(str(write_error(out, err)))
+
+
+def _spawn(args, ap, argv: list[str], config, out: Path, resume: bool) -> int:
+    """--local-processes N: the job's N processes on this machine, writing `out` under this process's lock."""
+    try:
+        check_shards(config.ppo, args.local_processes)
+    except ValueError as err:
+        ap.error(f"{err} (--local-processes)")
+    child = [a for a in argv if a != "--overwrite"] + ["--local-processes", "1"]
+    if resume and args.cpu_devices is not None and "--cpu-devices" not in argv:
+        child += ["--cpu-devices", args.cpu_devices]  # the recorded devices per process
+    return launch.spawn_local(child + ([] if resume else ["--out", str(out)]), args.local_processes,
+                              folder=str(out), env=run_folder.claimed_env(out))
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     host_heap.keep_heap()  # before XLA allocates: freed buffers stay in the heap (jaxclass/host_heap.py)
     ap = make_parser()
     args = ap.parse_args(argv)
     job = _check_flags(args, ap)
+    writer = job is None or job[2] == 0  # the process that writes the run folder
     resume = args.resume is not None
     if resume:
-        config, out = _resumed_config(args.resume, ap), args.resume
+        (config, meta), given = _resumed_config(args.resume, ap), _layout_given(args, job)
+        _follow_recorded_layout(args, meta)
     else:
         config = config_from_args(args, ap, check_teacher=False)  # loading a teacher would start JAX
-        out = args.out or Path("runs") / f"{args.preset}-{time.strftime('%Y%m%d-%H%M%S')}"
+    out = _claim_folder(args, ap, resume, writer)
     saved = resumed_closing(out) if resume and args.closing_episodes is None else None
     try:
         episodes = saved if saved is not None else closing_episodes(args.closing_episodes or "auto", config)
     except ValueError as err:
         ap.error(str(err))
-    if args.local_processes > 1:
-        try:
-            check_shards(config.ppo, args.local_processes)
-        except ValueError as err:
-            ap.error(f"{err} (--local-processes)")
-        return launch.spawn_local(argv + ["--local-processes", "1"] + ([] if resume else ["--out", str(out)]),
-                                  args.local_processes, folder=str(out))
+    if (args.local_processes or 1) > 1:
+        return _spawn(args, ap, argv, config, out, resume)
     _start_jax(args, ap, config, job, check_teacher=not resume)
-    if not resume and jax.process_index() == 0:
-        remember_closing(out, episodes)
+    if resume:
+        _check_resumed_layout(args, ap, meta, job, given)
     try:
+        if not resume and jax.process_index() == 0:
+            remember_closing(out, episodes)
         result = run(config, out, resume, stop_after=args.stop_after)
+        if result and not result.get("stopped") and episodes:
+            closing(config, out, episodes)
     except checkpoint.ArtifactError as err:  # a checkpoint of another configuration
         print(f"error: {'--resume: ' if resume else ''}{err}", file=sys.stderr)
         return 2
     except NonFiniteLoss as err:
         print(f"error: {err}; stopped, the last good checkpoint is kept in {out / CHECKPOINT}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        return 130
-    if result and not result.get("stopped") and episodes:
-        closing(config, out, episodes)
+    except KeyboardInterrupt as err:  # Preempted (SIGTERM, SIGINT) or a plain Ctrl-C: checkpointed by `run`
+        return getattr(err, "exit_code", 130)
+    except OSError as err:  # a full or read-only disk
+        print(f"{ap.prog}: error: {write_error(out, err)}; the last good checkpoint is kept in {out / CHECKPOINT}: "
+              f"continue with --resume {out} once the disk is writable", file=sys.stderr)
+        return WriteError.EXIT_CODE
     return 0

@@ -1,6 +1,7 @@
 """The training loop: every stage of the run in order, a chunk of updates at a time, each chunk's
-metrics appended to metrics.jsonl and its state checkpointed atomically (and on Ctrl-C), so that
-`--resume` continues exactly where the last checkpoint left off."""
+metrics appended to metrics.jsonl and its state checkpointed atomically (and on SIGTERM or Ctrl-C,
+at the update boundary the run has reached), so that `--resume` continues exactly where the last
+checkpoint left off. A folder that holds a run is never trained over (`jaxclass.train.run_folder`)."""
 
 from __future__ import annotations
 
@@ -21,6 +22,8 @@ from jaxclass.ppo.distill import AveragedDistillState, distilled_params
 from jaxclass.ppo.sharding import data_mesh, place, state_specs, to_host
 from jaxclass.sim.state import ADDED_FIELDS
 from jaxclass.train import compiled, report
+from jaxclass.train.run_folder import RunFolderError, holds_run
+from jaxclass.train.stop_signals import StopSignals
 from jaxclass.train.stages import stage_at, stage_keys, stages_of
 from jaxclass.train_config import PHASE_FIELDS, TrainConfig, as_train_config
 
@@ -68,11 +71,22 @@ def run(config: TrainConfig, out: Path, resume: bool = False, log=print, on_chun
 
     Uses every device `jax.devices()` lists (all processes' after `jax.distributed.initialize`):
     the environments are split over them (`jaxclass.ppo.sharding`). With several processes every
-    process calls `run` with the same arguments; only process 0 logs and writes the run folder."""
+    process calls `run` with the same arguments; only process 0 logs and writes the run folder.
+
+    SIGTERM and SIGINT (in the main thread) stop it at an update boundary: the state is checkpointed
+    and `jaxclass.train.stop_signals.Preempted` (a KeyboardInterrupt) raised. A new run refuses a
+    folder that holds one (RunFolderError)."""
     config = as_train_config(config)
     main_process = jax.process_index() == 0
     if not main_process:
         log = lambda *a, **k: None
+    if main_process and not resume and holds_run(out):
+        raise RunFolderError(f"{out} holds a run already: continue it with resume=True or choose another folder")
+    with StopSignals() as signals:
+        return _run(config, out, resume, log, on_chunk, stop_after, main_process, signals)
+
+
+def _run(config, out: Path, resume: bool, log, on_chunk, stop_after, main_process: bool, signals) -> dict:
     plan = stages_of(config)
     if main_process:
         out.mkdir(parents=True, exist_ok=True)
@@ -85,12 +99,14 @@ def run(config: TrainConfig, out: Path, resume: bool = False, log=print, on_chun
             (out / METRICS).unlink(missing_ok=True)
     _log_start(config, out, plan, log)
     save = functools.partial(_save, out, main_process)
+    critical = signals.critical
     stop_at = None if stop_after is None else prog.total_updates + stop_after
     rate = _Rate(config.run.num_seeds)
     try:
         while prog.pos < len(plan):
             prog.state, prog.state_pos = _enter_stage(config, plan, prog), prog.pos
-            stopped = _train_stage(config, plan[prog.pos], prog, out, main_process, log, save, rate, on_chunk, stop_at)
+            stopped = _train_stage(config, plan[prog.pos], prog, out, main_process, log, save, rate, on_chunk, stop_at,
+                                   critical)
             if stopped:
                 log(f"stopped after {prog.total_updates - stop_at + stop_after} updates (--stop-after); "
                     f"checkpoint in {out / CHECKPOINT}; continue with --resume {out}")
@@ -102,7 +118,8 @@ def run(config: TrainConfig, out: Path, resume: bool = False, log=print, on_chun
         # the state of the stage under way; between stages (or with several processes) the last
         # chunk's checkpoint stands
         if prog.state is not None and prog.state_pos == prog.pos and jax.process_count() == 1:
-            save(prog.state, plan[prog.pos], prog)
+            with critical():
+                save(prog.state, plan[prog.pos], prog)
         log(f"\ninterrupted: checkpoint of update {prog.total_updates} kept in {out / CHECKPOINT}; "
             f"continue with --resume {out}")
         raise
@@ -123,7 +140,7 @@ def _resumed(config, out: Path, plan, main_process: bool, log):
     if main_process:
         path = out / METRICS
         lines = path.read_text().splitlines()[:prog.total_updates] if path.exists() else []
-        path.write_text("".join(line + "\n" for line in lines))  # drop rows past the checkpoint
+        files.write_text(path, "".join(line + "\n" for line in lines))  # drop rows past the checkpoint
     log(f"resuming {out} at {plan[prog.pos].label(len(config.ppo.phases))}, update {prog.total_updates}, "
         f"{prog.total_steps:,} env steps")
     return prog
@@ -154,7 +171,8 @@ def _save(out: Path, main_process: bool, ts, stage, prog: Progress) -> None:
     if main_process:
         checkpoint.save(out / CHECKPOINT, host, {"phase": stage.checkpoint_index, "update_in_phase": prog.update_in_stage,
                                                  "total_updates": prog.total_updates, "total_steps": prog.total_steps,
-                                                 "devices": jax.device_count()})
+                                                 "devices": jax.device_count(), "processes": jax.process_count(),
+                                                 "backend": jax.default_backend()})
 
 
 def _enter_stage(config, plan, prog: Progress):
@@ -174,10 +192,10 @@ def _enter_stage(config, plan, prog: Progress):
 
 
 def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, log, save, rate: _Rate,
-                 on_chunk, stop_at):
+                 on_chunk, stop_at, critical):
     """Chunks of updates until `stage` is done (or `stop_at` total updates): metrics appended,
-    checkpoint saved and progress logged after each; `prog.state` is the latest state throughout.
-    Returns whether `stop_at` stopped it."""
+    checkpoint saved and progress logged after each, in one `critical()` section (a stop signal waits
+    for its end); `prog.state` is the latest state throughout. Returns whether `stop_at` stopped it."""
     _, _, chunk = compiled.build_stage(config, stage)
     n_updates = config.ppo.updates_in(stage.phase)
     total_planned = planned_steps(config, stages_of(config))
@@ -190,18 +208,18 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
         if not all(r["loss"] is not None and math.isfinite(r["loss"]) for r in rows):
             raise NonFiniteLoss(f"non-finite loss at update {prog.total_updates + 1}-{prog.total_updates + len(rows)}")
         take = min(len(rows), n_updates - prog.update_in_stage)  # last_chunk "whole": rows past the stage dropped
-        prog.state = new_ts
-        for r in rows[:take]:
-            prog.total_updates += 1
-            prog.total_steps += config.ppo.steps_per_update
-            r.update(update=prog.total_updates, phase=stage.checkpoint_index + 1,  # 0: distillation
-                     total_env_steps=prog.total_steps,
-                     steps_per_s=len(rows) * config.ppo.steps_per_update * config.run.num_seeds / dt)
-        if main_process:
-            with open(out / METRICS, "a") as f:
-                f.write("".join(json.dumps(r) + "\n" for r in rows[:take]))
-        prog.update_in_stage += take
-        save(prog.state, stage, prog)
+        with critical():  # the state, counters, metrics rows and checkpoint move together
+            prog.state = new_ts
+            for r in rows[:take]:
+                prog.total_updates += 1
+                prog.total_steps += config.ppo.steps_per_update
+                r.update(update=prog.total_updates, phase=stage.checkpoint_index + 1,  # 0: distillation
+                         total_env_steps=prog.total_steps,
+                         steps_per_s=len(rows) * config.ppo.steps_per_update * config.run.num_seeds / dt)
+            if main_process:
+                files.append_text(out / METRICS, "".join(json.dumps(r) + "\n" for r in rows[:take]))
+            prog.update_in_stage += take
+            save(prog.state, stage, prog)
         steps_per_s = rate.after_chunk(take * config.ppo.steps_per_update, dt, prog.total_steps)
         eta = (total_planned - prog.total_steps) * config.run.num_seeds / max(steps_per_s, 1e-9)
         log(report.progress_line(stage, len(config.ppo.phases), rows[take - 1], prog.total_updates, prog.total_steps,

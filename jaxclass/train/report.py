@@ -5,7 +5,6 @@ shipped attention policy, `jaxclass.closing_table`)."""
 from __future__ import annotations
 
 import json
-import os
 import time
 import warnings
 from pathlib import Path
@@ -100,10 +99,10 @@ def plot_learning_curve(rows: list[dict], path: Path, config) -> None:
         ax.grid(alpha=0.3)
     axes[0].legend(loc="lower right")
     fig.suptitle(f"PPO, {config.network.name} policy, {config.run.num_seeds} seed(s)")
-    tmp = path.with_name(path.name + ".tmp.png")
-    fig.savefig(tmp, dpi=100)
-    plt.close(fig)
-    os.replace(tmp, path)
+    try:
+        files.atomic_save(path, lambda tmp: fig.savefig(tmp, dpi=100))
+    finally:
+        plt.close(fig)
 
 
 CLOSING_CHOICE = "closing.json"  # the run folder's record of its closing-table size, for --resume

@@ -13,6 +13,23 @@ from jaxclass import files
 from jaxclass.policies import load_policy
 
 
+def check_init_from(network_config) -> None:
+    """ValueError (one line) where `network_config.init_from` names neither a shipped policy nor a run
+    folder with a final policy: said before anything compiles, not as a FileNotFoundError mid-run."""
+    name = getattr(network_config, "init_from", "")
+    if not name:
+        return
+    from jaxclass import pretrained
+
+    if Path(name).is_dir():
+        if not (Path(name) / files.POLICY_FILE).exists():
+            raise ValueError(f"network_config.init_from: run folder {name} has no {files.POLICY_FILE} (not finished?)")
+        return
+    if name not in pretrained.available():
+        raise ValueError(f"network_config.init_from must be a shipped policy ({', '.join(pretrained.available())}) "
+                         f"or a run folder holding {files.POLICY_FILE}, got {name!r}")
+
+
 def warm_started(net_init, network_config):
     """`net_init` with the target encoder, pooling and heads of the policy
     `network_config.init_from` (its seed `init_seed`) copied in: the attention network then starts
