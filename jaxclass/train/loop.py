@@ -48,6 +48,7 @@ class Progress:
     update_in_stage: int = 0
     total_updates: int = 0
     total_steps: int = 0
+    episodes: dict = dataclasses.field(default_factory=dict)  # the latest finished episodes' figures (progress line)
 
 
 class _Rate:
@@ -222,8 +223,9 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
             save(prog.state, stage, prog)
         steps_per_s = rate.after_chunk(take * config.ppo.steps_per_update, dt, prog.total_steps)
         eta = (total_planned - prog.total_steps) * config.run.num_seeds / max(steps_per_s, 1e-9)
-        log(report.progress_line(stage, len(config.ppo.phases), rows[take - 1], prog.total_updates, prog.total_steps,
-                                 steps_per_s, eta), flush=True)
+        prog.episodes = report.latest_episodes(rows[:take], prog.episodes)
+        log(report.progress_line(stage, len(config.ppo.phases), {**rows[take - 1], **prog.episodes}, prog.total_updates,
+                                 prog.total_steps, steps_per_s, eta), flush=True)
         if on_chunk is not None and main_process:
             on_chunk(prog.state, stage.checkpoint_index, prog.total_steps)
         if stop_at is not None and prog.total_updates >= stop_at:

@@ -47,17 +47,29 @@ def progress_line(stage, num_phases: int, row: dict, total_updates: int, total_s
             f"{loss}  ETA {time.strftime('%H:%M:%S', time.gmtime(eta_s))}")
 
 
+def latest_episodes(rows: list[dict], before: dict) -> dict:
+    """The episode figures (return, classified fraction, length) of the latest of `rows` in which episodes
+    ended, else `before`'s: what the progress line shows when episodes all end together (most updates none)."""
+    for r in reversed(rows):
+        if r.get("episode_return") is not None:
+            return {k: r.get(k) for k in ("episode_return", "classified_fraction", "episode_length")}
+    return before
+
+
 def summarise(rows: list[dict]) -> dict:
-    """First against last tenth of the updates: return, classified fraction, episode length."""
-    k = max(1, len(rows) // 10)
+    """First against last tenth of the updates in which episodes ended: return, classified fraction, length."""
 
     def mean(key, part):
         vals = [r[key] for r in part if r.get(key) is not None]
         return float(np.mean(vals)) if vals else None
 
-    first, last = rows[:k], rows[-k:]
-    s = {key: (mean(key, first), mean(key, last)) for key in ("episode_return", "classified_fraction", "episode_length")}
-    lines = [f"summary over {len(rows)} updates (first vs last {k} updates):"]
+    s = {}
+    for key in ("episode_return", "classified_fraction", "episode_length"):
+        # the updates in which episodes ended: where all episodes end together, most updates have none
+        have = [r for r in rows if r.get(key) is not None]
+        n = max(1, len(have) // 10)
+        s[key] = (mean(key, have[:n]), mean(key, have[-n:]))
+    lines = [f"summary over {len(rows)} updates (first vs last tenth of those in which episodes ended):"]
     for key, (a, b) in s.items():
         lines.append(f"  {key:<20} {fmt(a, '10.3f')} -> {fmt(b, '10.3f')}")
     return {"first": {key: v[0] for key, v in s.items()}, "last": {key: v[1] for key, v in s.items()},
