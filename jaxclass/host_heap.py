@@ -5,7 +5,7 @@ compiled loop. glibc trims the top of a thread's heap on each such free (`madvis
 same 26 MB, thirteen times a second) and the next allocation faults every page back in. Measured on
 `python -m jaxclass.train` (a held-label DAgger round, 20-40 targets, one core): 60-90 thousand minor page
 faults per second and a quarter of the process's CPU time in the kernel; with the trim threshold raised,
-none (docs/training.md, "The C heap"; `benchmarks/host_heap.py` times it). The cost: a process keeps its
+none (docs/performance.md, "The C heap"; `benchmarks/host_heap.py` times it). The cost: a process keeps its
 peak heap until it exits, which a training or evaluation process does anyway within a few updates.
 
 `keep_heap()` sets glibc's trim threshold to its maximum and its mmap threshold to the largest it allows

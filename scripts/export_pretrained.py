@@ -96,10 +96,7 @@ def main(argv=None) -> int:
             "train_wall_s": round(max(walls), 1),
             "train_wall_s_per_run": [round(w, 1) for w in walls],
             "machine": describe(), "platform": platform.platform(), "command": args.command, "note": args.note,
-            "last_10pct_updates": last,
-            # learning curve (the first run), one row per update: env steps, mean return and classified
-            # fraction of the episodes that ended in it (None where none did)
-            "curve": [[r["total_env_steps"], r.get("episode_return"), r.get("classified_fraction")] for r in rows]}
+            "last_10pct_updates": last}  # per-update histories stay in the run folder, not on the card (<= 20 KB)
     # the policy file's header: the network config and environment of the card's config (a run-folder
     # warm start blanked, the pose library as recorded above), as `load_shipped` rebuilds them
     network = saved[0]["network"]

@@ -1,4 +1,4 @@
-"""scripts/ensemble_probe.py: the ensemble flies the mean of its members' actions, and its episodes run."""
+"""experiments/ensemble_probe.py: the ensemble flies the mean of its members' actions, and its episodes run."""
 
 import jax
 import numpy as np
@@ -7,7 +7,7 @@ from jaxclass import nets
 from jaxclass.policies.networks import NetworkPolicy
 from jaxclass.rollout import run_episodes
 from jaxclass.sim import EnvParams, reset
-from scripts.ensemble_probe import MeanOfActions
+from experiments.ensemble_probe import MeanOfActions
 
 
 def _members(count):

@@ -1,4 +1,4 @@
-"""scripts/label_noise.py: its moments recover a known signal and noise, and its labels are Search.plan's."""
+"""experiments/label_noise.py: its moments recover a known signal and noise, and its labels are Search.plan's."""
 
 import jax
 import jax.numpy as jnp
@@ -8,7 +8,7 @@ import pytest
 from jaxclass import nets
 from jaxclass.policies.search import Search
 from jaxclass.sim import EnvParams, reset
-from scripts import label_noise
+from experiments import label_noise
 
 
 @pytest.mark.parametrize("seed", range(5))

@@ -1,4 +1,4 @@
-"""scripts/loss_pulls.py: its pull on the mean is the exact Jacobian product, and its terms add up to the loss."""
+"""experiments/loss_pulls.py: its pull on the mean is the exact Jacobian product, and its terms add up to the loss."""
 
 import jax
 import jax.numpy as jnp
@@ -10,7 +10,7 @@ from jaxclass.policies.search import Search
 from jaxclass.ppo.batch_apply import batch_apply
 from jaxclass.ppo.distill import distill_loss
 from jaxclass.sim import EnvParams, reset
-from scripts import loss_pulls
+from experiments import loss_pulls
 
 
 @pytest.fixture(scope="module")

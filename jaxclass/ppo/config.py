@@ -139,11 +139,11 @@ class DistillConfig:
     label_weight: str = "uniform"
     # Polyak (exponential moving) average of the student's parameters over the stage, this decay per update:
     # 0 (off) or in (0, 1). On, the averaged parameters are what the PPO phases start from (and ship); the
-    # live student still flies and learns as without it (docs/search.md, "Averaging the student's weights")
+    # live student still flies and learns as without it (docs/journal.md, "Averaging the student's weights")
     weight_average: float = 0.0
     # where the value loss's gradient goes: "all" (the shared trunk and the value head, as PPO) or "head" (the value
     # head only, the trunk's features stopped for it): the heads share one trunk, so with "all" the critic's error
-    # moves the mean too, beside the imitation (docs/search.md, "Which term of the loss moves the mean")
+    # moves the mean too, beside the imitation (docs/journal.md, "Which term of the loss moves the mean")
     value_grad: str = "all"
 
     def __post_init__(self):

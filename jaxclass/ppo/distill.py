@@ -24,7 +24,7 @@ the mean too; `DistillConfig.value_grad="head"` sends its gradient to the value 
 
 With `DistillConfig.weight_average` = d > 0 the state also carries a Polyak average of the student's
 parameters, avg <- d avg + (1 - d) params after every update (starting at the stage's initial
-parameters): a search's label is mostly noise (docs/search.md, "How much of a DAgger label is
+parameters): a search's label is mostly noise (docs/journal.md, "How much of a DAgger label is
 signal"), so the live student wanders around what the labels agree on, and the average keeps the part
 that persists. It changes nothing the live student does; `distilled_params` gives what the next stage
 starts from.

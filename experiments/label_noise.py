@@ -20,7 +20,7 @@ With `--student` (a policy trained from this one, e.g. one DAgger round later): 
 states and how much of that lies along the teacher's signal (`distilled`). Also the share of searches whose best
 candidate is one of the two unperturbed ones (delta = 0 at the first step).
 
-    python scripts/label_noise.py --policy attention_exit --targets 20,40 --episodes 32 --repeats 8 --out DIR
+    python experiments/label_noise.py --policy attention --targets 20,40 --episodes 32 --repeats 8 --out DIR
 
 Writes DIR/label_noise.json (the table) and DIR/labels_N.npz (every delta and gain, to weigh them otherwise
 later) and prints the table; names the machine. A diagnostic, not a benchmark: no timing claims.
@@ -205,7 +205,7 @@ def reanalyse(folder: Path) -> None:
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", default="attention_exit", help="a shipped name or a run folder")
+    ap.add_argument("--policy", default="attention", help="a shipped name or a run folder")
     ap.add_argument("--seed-index", type=int, default=0, help="which training seed of the policy")
     ap.add_argument("--student-seed-index", type=int, default=0, help="which training seed of --student")
     ap.add_argument("--targets", default="20,40")

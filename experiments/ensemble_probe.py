@@ -1,19 +1,19 @@
 """Does flying the mean of several students' actions classify more than the students do (issue 28)?
 
-The distilled students are trained on search labels that are about 95% noise (scripts/label_noise.py); two seeds of
+The distilled students are trained on search labels that are about 95% noise (experiments/label_noise.py); two seeds of
 one recipe are two students of the same teacher. If each seed's mean carries its own share of that noise, the mean
 of the seeds' deterministic actions keeps their shared part and averages the rest, at no training cost (one network
 pass per member and step). This probe flies
 
-- `E2`: the mean of `attention_exit`'s two seeds' actions (each clip(mean, -1, 1), as `NetworkPolicy` acts);
-- `E4`: the same over `attention_exit`'s two seeds and `--more`'s (default round 4 + stage, both seeds);
+- `E2`: the mean of `attention`'s two seeds' actions (each clip(mean, -1, 1), as `NetworkPolicy` acts);
+- `E4`: the same over `attention`'s two seeds and `--more`'s (default round 4 + stage, both seeds);
 
 beside their members, every method on the same episodes of each cell (`jaxclass.evaluate.evaluate`; a stacked
-policy's figures are the mean over its seeds, so `E2 - attention_exit` is paired).
+policy's figures are the mean over its seeds, so `E2 - attention` is paired).
 
-    python scripts/ensemble_probe.py --episodes 120 --seed 6829 --targets 20,40 --out DIR
+    python experiments/ensemble_probe.py --episodes 120 --seed 6829 --targets 20,40 --out DIR
 
-Writes DIR/results.json (evaluate's results, methods `attention_exit`, `more`, `E2`, `E4`) and prints the % classified
+Writes DIR/results.json (evaluate's results, methods `attention`, `more`, `E2`, `E4`) and prints the % classified
 at 75 s of each cell with the differences the pre-registered rule reads (docs/results/ensemble_probe/run.sh). A probe,
 not a shipped policy: no artifact format for an ensemble exists.
 """
@@ -54,7 +54,7 @@ def members(spec: str) -> tuple[list, list]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--base", default="attention_exit", help="the policy whose seeds make E2")
+    ap.add_argument("--base", default="attention", help="the policy whose seeds make E2")
     ap.add_argument("--more", default=MORE, help="comma-separated policies whose seeds join E2's in E4")
     ap.add_argument("--targets", default="20,40")
     ap.add_argument("--dynamics", default="constant_velocity,social_forces")
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
     if len(base) < 2:
         raise SystemExit(f"--base {args.base} has {len(base)} seed(s); an ensemble needs at least 2")
     env, _ = command_line_env(named_base + named_more, [], None, log=print)
-    methods = {"attention_exit": base, "more": more, "E2": [MeanOfActions(tuple(base))],
+    methods = {"attention": base, "more": more, "E2": [MeanOfActions(tuple(base))],
                "E4": [MeanOfActions(tuple(base + more))]}
     targets = [int(t) for t in args.targets.split(",")]
     dynamics = args.dynamics.split(",")
@@ -87,9 +87,9 @@ def main(argv=None) -> int:
         print(d)
         for m in methods:
             print(f"  {m:16s}", " / ".join(f"{pct(m, d, n):.2f} +- {se(m, d, n):.2f}" for n in targets))
-        print("  E2 - attention_exit:", " / ".join(f"{pct('E2', d, n) - pct('attention_exit', d, n):+.2f}"
+        print("  E2 - attention:", " / ".join(f"{pct('E2', d, n) - pct('attention', d, n):+.2f}"
                                                    for n in targets))
-        members_mean = lambda n: (len(base) * pct("attention_exit", d, n) + len(more) * pct("more", d, n)) \
+        members_mean = lambda n: (len(base) * pct("attention", d, n) + len(more) * pct("more", d, n)) \
             / (len(base) + len(more))
         print("  E4 - its members' mean:", " / ".join(f"{pct('E4', d, n) - members_mean(n):+.2f}" for n in targets))
     print(f"wrote {out / 'results.json'}")

@@ -14,7 +14,7 @@ the mean: E_states ||J g_k||^2, J the mean's Jacobian in the parameters at a sta
 would scale it (g_k / sqrt(v), v the squared total gradient averaged over minibatches: Adam's second moment). Also
 each term's share of the trunk's gradient norm.
 
-    python scripts/loss_pulls.py --policy attention_exit --targets 20,40 --episodes 32 --out DIR
+    python experiments/loss_pulls.py --policy attention --targets 20,40 --episodes 32 --out DIR
 
 Writes DIR/loss_pulls.json and prints the table; a diagnostic, no timing claims.
 """
@@ -98,7 +98,7 @@ def pulls(search, batch: dict, vf_coef: float, minibatch: int, key) -> dict:
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", default="attention_exit", help="a shipped name or a run folder")
+    ap.add_argument("--policy", default="attention", help="a shipped name or a run folder")
     ap.add_argument("--seed-index", type=int, default=0)
     ap.add_argument("--targets", default="20,40")
     ap.add_argument("--episodes", type=int, default=32)
