@@ -159,8 +159,9 @@ def evaluate(policies: dict, targets: list[int], dynamics: list[str], drone: str
 
 def _parser() -> ArgumentParser:
     ap = ArgumentParser(prog="python -m jaxclass.evaluate", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", default="random,handcrafted",
-                    help="built-in or shipped names or run folders, comma-separated (a run folder is named by "
+    ap.add_argument("--policy", default="attention,handcrafted",
+                    help="built-in or shipped names (python -m jaxclass policies) or run folders, comma-separated "
+                    "(default: the recommended one-drone policy against the paper's rule; a run folder is named by "
                     "its folder name, or as many path parts as tell it from the others: a symlink names a run)")
     ap.add_argument("--targets", default=DEFAULT_TARGETS)
     ap.add_argument("--episodes", type=int, default=50)
@@ -177,7 +178,7 @@ def _parser() -> ArgumentParser:
                     help="a setting of --policy search (jaxclass.policies.search.Search), e.g. samples=32 (repeatable)")
     ap.add_argument("--search-prior", metavar="NAME",
                     help="the shipped policy --policy search is built around (default attention; another is "
-                         "reported as search_NAME), e.g. attention_exit")
+                         "reported as search_NAME), e.g. deepsets")
     ap.add_argument("--seed", type=int, default=0, help="episodes of a cell: keyed by (seed, dynamics, target count)")
     ap.add_argument("--time-s", type=float, default=75.0, help="time at which the classified share is read (s)")
     ap.add_argument("--out", type=Path, default=Path("eval"))

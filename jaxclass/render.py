@@ -1,4 +1,4 @@
-"""Animate one episode top-down: `python -m jaxclass.render [--policy handcrafted] [--out episode.gif]`.
+"""Animate one episode top-down: `python -m jaxclass.render [--policy attention] [--out episode.gif]`.
 
 Arena, drone with its camera's field of view, targets coloured by belief (blue = class 0, red =
 class 1; black ring once classified, a cross if classified wrongly), the occluded ones drawn
@@ -132,7 +132,9 @@ def _check_output_flags(args) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     ap = ArgumentParser(prog="python -m jaxclass.render", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", default="handcrafted", help="a built-in or shipped name, or a run folder")
+    ap.add_argument("--policy", default="attention",
+                    help="a built-in or shipped name (python -m jaxclass policies), or a run folder (default: the "
+                         "recommended one-drone policy)")
     ap.add_argument("--targets", type=int, default=10)
     add_episode_arguments(ap, dynamics_help="default: the trained policy's (constant_velocity with none recorded)",
                           env_help="set an EnvParams field of the episode's environment (repeatable)",

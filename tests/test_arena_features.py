@@ -69,8 +69,8 @@ def _network(init_from):
 
 
 def test_paper_policy_starts_an_arena_network_exactly():
-    params, apply = _network("attention_exit")
-    base = load_shipped("attention_exit")
+    params, apply = _network("attention")
+    base = load_shipped("attention")
     base_params = jax.tree_util.tree_map(lambda x: x[0], base.params)
     for k in ("q", "k", "v"):
         assert params["sab"][k]["w"].shape == (15, 64)
@@ -92,7 +92,7 @@ def test_paper_policy_starts_an_arena_network_exactly():
 def test_arena_policy_file_records_its_environment(tmp_path):
     """A run's policy file says features='arena': evaluate flies it on that observation, and an arena
     policy cannot start a network with fewer columns."""
-    params, _ = _network("attention_exit")
+    params, _ = _network("attention")
     run = tmp_path / "run"
     run.mkdir()
     save_policy(run / files.POLICY_FILE, "attention", ARENA.obs_dim, jax.tree_util.tree_map(lambda x: x[None], params),
@@ -109,13 +109,13 @@ def test_arena_policy_file_records_its_environment(tmp_path):
 def test_policies_of_two_feature_sets_in_one_run_fail_clearly(tmp_path):
     run = tmp_path / "arena_run"
     run.mkdir()
-    params, _ = _network("attention_exit")
+    params, _ = _network("attention")
     save_policy(run / files.POLICY_FILE, "attention", ARENA.obs_dim, jax.tree_util.tree_map(lambda x: x[None], params),
                 nets.AttentionConfig(), env=ARENA)
     with pytest.raises(ValueError, match=r"arena_run read EnvParams.features='arena', this run gives 'paper'"):
-        command_line_env(resolve_policies(f"attention_exit,{run}"), [])
-    with pytest.raises(ValueError, match=r"attention_exit read EnvParams.features='paper', this run gives 'arena'"):
-        command_line_env(resolve_policies(f"{run},attention_exit"), [])
+        command_line_env(resolve_policies(f"attention,{run}"), [])
+    with pytest.raises(ValueError, match=r"attention read EnvParams.features='paper', this run gives 'arena'"):
+        command_line_env(resolve_policies(f"{run},attention"), [])
     env, _ = command_line_env(resolve_policies(f"handcrafted,{run}"), [])  # built-ins read the state, any set
     assert env.features == "arena"
 

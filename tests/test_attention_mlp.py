@@ -23,11 +23,11 @@ def _obs(seed):
 
 
 def test_warm_start_with_layers_acts_as_the_shipped_policy():
-    config = nets.AttentionConfig(init_from="attention_exit", init_seed=1, mlp_layers=2, mlp_width=32)
+    config = nets.AttentionConfig(init_from="attention", init_seed=1, mlp_layers=2, mlp_width=32)
     init, apply = nets.make("attention", config)
     params = warm_started(init, config)(jax.random.PRNGKey(0), P.obs_dim)
     assert sorted(params["mlp"]) == ["layer0", "layer1"] and params["mlp"]["layer0"]["in"]["w"].shape == (64, 32)
-    base = load_shipped("attention_exit")
+    base = load_shipped("attention")
     base_params = jax.tree_util.tree_map(lambda x: x[1], base.params)
     _, base_apply = nets.make("attention", base.network_config)
     for seed in range(3):

@@ -16,12 +16,11 @@ from jaxclass.features import NUM_FEATURES
 # % of targets classified by the end (100 s) of the fixed episodes below, a little under what each
 # shipped policy reaches today (docs/results.md); a change that breaks a policy or the simulator
 # under it drops below.
-THRESHOLDS = {"attention": 95.0, "deepsets": 77.0, "deepsets_distill": 95.0, "lstm": 17.0, "single_target": 92.0,
-              "attention_cnn": 92.0, "attention_team": 95.0, "lstm_distill": 95.0, "single_target_recipe": 95.0,
-              "attention_ft40": 95.0, "deepsets_recipe": 92.0, "attention_exit": 95.0}
-# today: attention 100.0, deepsets 82.5, deepsets_distill 99.2, lstm 22.5, single_target 95.8, attention_cnn 99.2,
-# attention_team 100.0 (its 2 drones), lstm_distill 100.0, single_target_recipe 99.2, attention_ft40 100.0,
-# deepsets_recipe 96.7, attention_exit 100.0
+THRESHOLDS = {"attention": 95.0, "deepsets": 92.0, "lstm": 95.0, "single_target": 92.0, "attention_cnn": 92.0,
+              "attention_team": 95.0}
+# today: attention 100.0, deepsets 96.7, lstm 100.0, single_target 95.8, attention_cnn 99.2,
+# attention_team 100.0 (its 2 drones); before 0.2.0 the same weights were named attention_exit, deepsets_recipe,
+# lstm_distill (CHANGELOG.md)
 # (attention_cnn on the environment it records at its operating point, power 9: the CNN in the loop with the mean
 # pool, ten classes; 3.3% wrong, 4 of these 120 targets; the previous release 98.3 / 3.3 at power 9, 96.7 / 1.7 at 6)
 EPISODES = EnvParams(min_targets=5, max_targets=5)

@@ -224,22 +224,22 @@ def test_combine_is_the_best_candidate_or_a_softmax_of_standardised_scores():
 
 
 def test_search_prior_builds_the_search_around_that_shipped_policy_and_refuses_others():
-    """`evaluate --policy search --search-prior attention_exit`: one search per training seed of that policy, with its
-    weights, reported as `search_attention_exit`; the default prior keeps the name `search`; a prior with memory or
+    """`evaluate --policy search --search-prior deepsets`: one search per training seed of that policy, with its
+    weights, reported as `search_deepsets`; the default prior keeps the name `search`; a prior with memory or
     several agents, or a prior without `search` in --policy, is a PolicySpecError naming --search-prior."""
     from jaxclass.policies.by_name import PolicySpecError, resolve_policies
     from jaxclass.policies.networks import load_shipped
 
-    (named,) = resolve_policies("search", ["samples=4"], "attention_exit")
-    shipped = load_shipped("attention_exit")
-    assert named.name == "search_attention_exit" and len(named.policies) == 2
+    (named,) = resolve_policies("search", ["samples=4"], "deepsets")
+    shipped = load_shipped("deepsets")
+    assert named.name == "search_deepsets" and len(named.policies) == 2
     for i, policy in enumerate(named.policies):
         assert policy.samples == 4 and policy.name == named.name
         got, want = jax.tree_util.tree_leaves(policy.net_params), jax.tree_util.tree_leaves(shipped.params)
         assert all(np.array_equal(g, w[i]) for g, w in zip(got, want))
     assert resolve_policies("search")[0].name == "search"
     for spec, prior, says in (("search", "lstm", "--search-prior"), ("search", "nothing", "--search-prior"),
-                              ("attention", "attention_exit", "add 'search' to --policy")):
+                              ("attention", "deepsets", "add 'search' to --policy")):
         with pytest.raises(PolicySpecError, match=says):
             resolve_policies(spec, [], prior)
 

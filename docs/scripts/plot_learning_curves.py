@@ -1,4 +1,5 @@
-"""Learning curves of the shipped policies (from their .json): docs/results/learning_curves.png."""
+"""Learning curves of the shipped policies (docs/results/zoo/learning_curves.json, the per-update training
+records taken off their cards in 0.2.0; stage boundaries from each card's config): docs/results/learning_curves.png."""
 
 import json
 import sys
@@ -27,9 +28,11 @@ def smooth(y, k=15):
 
 def main() -> int:
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
-    for path in sorted((ROOT / "jaxclass" / "pretrained").glob("*.json")):
+    curves = json.loads((ROOT / "docs" / "results" / "zoo" / "learning_curves.json").read_text())
+    for name, record in sorted(curves.items()):
+        path = ROOT / "jaxclass" / "pretrained" / f"{name}.json"
         meta = json.loads(path.read_text())
-        curve = meta["curve"]
+        curve = record["rows"]
         steps = np.array([c[0] for c in curve]) / 1e6
         for ax, i in zip(axes, (1, 2)):
             ax.plot(steps, smooth([c[i] for c in curve]) * (100 if i == 2 else 1), label=path.stem)

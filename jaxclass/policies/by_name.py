@@ -46,6 +46,10 @@ def search_policies(search_texts: list[str] = (), prior: str | None = None) -> N
     from jaxclass.policies.search import PRIOR, SET_NETWORKS, SETTINGS, around, with_settings
 
     prior = prior or PRIOR
+    try:
+        pretrained.check_not_retired(prior, "--search-prior")
+    except pretrained.RetiredPolicyError as err:
+        raise PolicySpecError(str(err))
     trained = load_shipped(prior) if prior in pretrained.available() else None
     if trained is None or trained.network not in SET_NETWORKS:
         raise PolicySpecError(f"--search-prior: the search is built around a shipped policy whose network is one of "
@@ -59,6 +63,14 @@ def search_policies(search_texts: list[str] = (), prior: str | None = None) -> N
     changes = {name: getattr(first, name) for name in SETTINGS}
     name = SEARCH if prior == PRIOR else f"{SEARCH}_{prior}"
     return NamedPolicy(name, [dataclasses.replace(p, **changes, name=name) for p in policies], trained.env)
+
+
+def _shipped(name: str):
+    """Shipped policy `name` (a retired name: one line naming its successor)."""
+    try:
+        return load_shipped(name)
+    except (ArtifactError, pretrained.RetiredPolicyError) as err:
+        raise PolicySpecError(f"--policy: {err}")
 
 
 def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str | None = None) -> list[NamedPolicy]:
@@ -83,11 +95,8 @@ def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str 
         if name == NEAREST:
             out.append(NamedPolicy(name, [teacher_policy("single_target")]))
             continue
-        if name in pretrained.available():
-            try:
-                trained = load_shipped(name)
-            except ArtifactError as err:
-                raise PolicySpecError(f"--policy: {err}")
+        if name in pretrained.available() or name in pretrained.RETIRED:
+            trained = _shipped(name)
         elif not Path(name).is_dir():
             raise PolicySpecError(f"--policy: {name!r} is neither a built-in ({', '.join(BUILTIN)}), a shipped policy "
                                   f"({', '.join(pretrained.available()) or 'none'}) nor a run folder")

@@ -101,6 +101,7 @@ def teacher_policy(name: str, search_settings: tuple = ()):
 
         teacher = around_shipped(perturb_shape=TEACHER_PERTURB_SHAPE)[0]  # recorded runs keep their teacher
         return with_settings(teacher, search_settings, "--teacher-setting")
+    pretrained.check_not_retired(name, "DistillConfig.teacher")
     if name not in pretrained.available():
         raise ValueError(f"DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy "
                          f"({', '.join(pretrained.available())}), got {name!r}")

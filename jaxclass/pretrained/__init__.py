@@ -28,6 +28,31 @@ from jaxclass.files import ArtifactError, write_text
 HERE = Path(__file__).parent
 
 
+# names retired in 0.2.0 (CHANGELOG.md): the zoo is named by role; each answers with its successor
+RETIRED = {"attention_exit": ("attention", "its weights are now 'attention'"),
+           "attention_ft40": ("attention", "'attention' (today's best single-drone weights) was fine-tuned from it"),
+           "deepsets_recipe": ("deepsets", "its weights are now 'deepsets'"),
+           "deepsets_distill": ("deepsets", "'deepsets' is DeepSets at the attention policy's recipe and budget"),
+           "lstm_distill": ("lstm", "its weights are now 'lstm'"),
+           "single_target_recipe": ("single_target", "'single_target' is the fairer one-target row (docs/results.md)")}
+
+
+class RetiredPolicyError(ValueError):
+    """A shipped name retired in 0.2.0: one line naming its successor (exit 2 on the command lines)."""
+
+
+def retired_message(name: str, what: str = "shipped policy") -> str:
+    """One line: retired name `name` and its successor."""
+    successor, why = RETIRED[name]
+    return f"{what} {name!r} was retired in 0.2.0: use {successor!r} ({why}; CHANGELOG.md)"
+
+
+def check_not_retired(name: str, what: str = "shipped policy") -> None:
+    """RetiredPolicyError where `name` is a retired shipped name."""
+    if name in RETIRED:
+        raise RetiredPolicyError(retired_message(name, what))
+
+
 def available() -> list[str]:
     """Names of the shipped policies."""
     return sorted(p.stem for p in HERE.glob("*.npz") if (HERE / f"{p.stem}.json").exists())
@@ -36,6 +61,8 @@ def available() -> list[str]:
 def policy_path(name: str, directory: Path = HERE) -> Path:
     """The policy file of shipped policy `name` (FileNotFoundError naming the available ones)."""
     npz, card = directory / f"{name}.npz", directory / f"{name}.json"
+    if directory == HERE:
+        check_not_retired(name)
     if not npz.exists() or not card.exists():
         raise FileNotFoundError(f"no shipped policy {name!r} in {directory}; available: {available()}")
     return npz
@@ -104,3 +131,28 @@ def save(name: str, write_policy, meta: dict, directory: Path = HERE) -> None:
     directory.mkdir(parents=True, exist_ok=True)
     write_policy(directory / f"{name}.npz")
     write_text(directory / f"{name}.json", json.dumps(meta, indent=1))
+
+
+def _trained_on(config: dict) -> dict:
+    """Targets, dynamics, observation model and drones of a card's training config (nested or flat)."""
+    ppo, env = config.get("ppo", config), config.get("env", config)
+    phases = ppo.get("phases") or [{"min_targets": env.get("min_targets", 1), "max_targets": env.get("max_targets", 1)}]
+    return {"targets": [min(p["min_targets"] for p in phases), max(p["max_targets"] for p in phases)],
+            "dynamics": env.get("dynamics", "constant_velocity"),
+            "observation_model": env.get("observation_model", "synthetic"),
+            "drones": env.get("num_drones", 1)}
+
+
+def zoo() -> list[dict]:
+    """The zoo: one dict per shipped policy from its card (role, recommended, network, what it was trained on,
+    budget, held-out figures), the recommended ones first; `python -m jaxclass policies` prints it."""
+    rows = []
+    for name in available():
+        meta = card(name)
+        machine = meta.get("machine") or {}
+        rows.append({"name": name, "role": meta.get("role", ""), "recommended": bool(meta.get("recommended")),
+                     "network": meta.get("network", ""), "trained_on": _trained_on(meta.get("config") or {}),
+                     "env_steps": meta.get("env_steps"), "budget": meta.get("budget", ""),
+                     "train_wall_s": meta.get("train_wall_s"), "machine": machine.get("cpu", ""),
+                     "previous_name": meta.get("previous_name"), "held_out": meta.get("held_out")})
+    return sorted(rows, key=lambda r: (not r["recommended"], r["name"]))

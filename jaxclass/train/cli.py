@@ -18,7 +18,7 @@ from pathlib import Path
 
 import jax
 
-from jaxclass import host_heap, launch, settings
+from jaxclass import host_heap, launch, pretrained, settings
 from jaxclass.command_line import ArgumentParser
 from jaxclass.files import WriteError, write_error
 from jaxclass.policies import teacher_policy
@@ -190,6 +190,25 @@ def saved_run_config(data) -> TrainConfig:
     config = TrainConfig.from_dict(data)
     if isinstance(data, dict) and "last_chunk" not in data and "last_chunk" not in (data.get("ppo") or {}):
         config = config.replace(ppo=dataclasses.replace(config.ppo, last_chunk="whole"))
+    return _renamed_shipped(config)
+
+
+def _renamed_shipped(config: TrainConfig) -> TrainConfig:
+    """A recorded run that names a shipped policy retired in 0.2.0 (`pretrained.RETIRED`) as its `init_from`
+    or teacher still resumes: the name is read as its successor, and one line says so (a resumed run needs
+    `init_from` only for its shapes; a distillation stage still to run would learn from the successor)."""
+    init_from = getattr(config.network.config, "init_from", "")
+    if init_from in pretrained.RETIRED:
+        new = pretrained.RETIRED[init_from][0]
+        print(f"note: network_config.init_from {init_from!r} was retired in 0.2.0, read as {new!r} (the same "
+              "network; a resumed run takes only its shapes)", file=sys.stderr)
+        config = config.replace(network=dataclasses.replace(
+            config.network, config=dataclasses.replace(config.network.config, init_from=new)))
+    if config.distill.teacher in pretrained.RETIRED:
+        new = pretrained.RETIRED[config.distill.teacher][0]
+        print(f"note: the teacher {config.distill.teacher!r} was retired in 0.2.0, read as {new!r}",
+              file=sys.stderr)
+        config = config.replace(distill=dataclasses.replace(config.distill, teacher=new))
     return config
 
 

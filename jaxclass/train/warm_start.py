@@ -25,6 +25,7 @@ def check_init_from(network_config) -> None:
         if not (Path(name) / files.POLICY_FILE).exists():
             raise ValueError(f"network_config.init_from: run folder {name} has no {files.POLICY_FILE} (not finished?)")
         return
+    pretrained.check_not_retired(name, "network_config.init_from")
     if name not in pretrained.available():
         raise ValueError(f"network_config.init_from must be a shipped policy ({', '.join(pretrained.available())}) "
                          f"or a run folder holding {files.POLICY_FILE}, got {name!r}")
