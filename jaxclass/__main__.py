@@ -5,6 +5,7 @@
     render    a top-down video or frames of one episode (python -m jaxclass.render)
     demo      random and handcrafted policies on identical episodes (python -m jaxclass.demo)
     policies  the shipped policies by role, with their held-out figures (jaxclass.zoo)
+    export    a policy to ONNX with its contract, for onnxruntime without JAX (jaxclass.export)
 
 `python -m jaxclass COMMAND --help` shows a command's flags.
 """
@@ -19,6 +20,7 @@ COMMANDS = {
     "evaluate": ("jaxclass.evaluate", "every policy on the same fixed episodes: tables, figures, results.json"),
     "render": ("jaxclass.render", "a top-down animation (GIF or MP4) or frames of one episode"),
     "demo": ("jaxclass.demo", "random and handcrafted policies on identical episodes, with statistics"),
+    "export": ("jaxclass.export", "a policy to ONNX (policy.onnx + contract.json) for a flight stack without JAX"),
     "policies": ("jaxclass.zoo", "the shipped policies by role: which to use, what each achieves on held-out episodes"),
 }
 

@@ -1,0 +1,166 @@
+"""Export a policy to ONNX for a flight stack without JAX: `python -m jaxclass export --policy NAME|RUN_FOLDER --out DIR`.
+
+Writes `DIR/policy.onnx` and `DIR/contract.json`. The graph takes the observation by the names of
+`jaxclass.sim.Observation`'s fields, `features` float32 (batch, targets, features) and `mask` bool
+(batch, targets), the batch and target axes dynamic, and returns `action` float32 (batch, 3), the
+action `evaluate` flies (the mean of the policy's Gaussian clipped to [-1, 1]), and `value`
+float32 (batch,), the critic. `contract.json` says what a flight stack needs to feed it: each feature
+column's meaning and scaling, the mask, the action's meaning and bounds, the environment the policy was
+trained on, the jaxclass version and the sha256 of the source policy file.
+
+The converter is jax2onnx (the `[deploy]` extra: jax2onnx, onnx, onnxruntime): it traces the same
+`apply` that training and evaluation run, so there is no second implementation of the network to keep
+in step. Set networks without memory (`attention`, `deepsets`) export; the LSTM (recurrent state), the
+team network, the single-target network (flown through the sequential extension), the search and the
+hand-written rule answer with one line, exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import hashlib
+import json
+import logging
+import sys
+from pathlib import Path
+
+import jax
+import jax.numpy as jnp
+
+from jaxclass import __version__, features, files, pretrained
+from jaxclass.command_line import ArgumentParser, write_failed
+
+EXPORTABLE = ("attention", "deepsets")
+ONNX_FILE, CONTRACT_FILE = "policy.onnx", "contract.json"
+OPSET = 21
+
+
+class ExportError(ValueError):
+    """A policy that cannot be exported (one line; exit 2 on the command line)."""
+
+
+def _source(policy: str):
+    """(TrainedPolicy, path of its policy file) of a shipped name or a run folder."""
+    from jaxclass.policies.networks import load_policy, load_shipped
+
+    if Path(policy).is_dir():
+        path = Path(policy) / files.POLICY_FILE
+        if not path.exists():
+            raise ExportError(f"--policy {policy}: no {files.POLICY_FILE} there (has its training ended?)")
+        return load_policy(path), path
+    if policy in pretrained.RETIRED:
+        raise ExportError(f"--policy: {pretrained.retired_message(policy)}")
+    if policy not in pretrained.available():
+        raise ExportError(f"--policy must be a shipped policy ({', '.join(pretrained.available())}) or a run folder, "
+                          f"got {policy!r}")
+    return load_shipped(policy), pretrained.policy_path(policy)
+
+
+def _feature_columns(obs_dim: int) -> list[dict]:
+    cols = [("rel_pos_x", "(target - drone) x position in the drone's body frame / EnvParams.obs_pos_scale"),
+            ("rel_pos_y", "(target - drone) y position in the drone's body frame / EnvParams.obs_pos_scale"),
+            ("rel_vel_x", "(target - drone) x velocity in the body frame / EnvParams.obs_vel_scale"),
+            ("rel_vel_y", "(target - drone) y velocity in the body frame / EnvParams.obs_vel_scale"),
+            ("facing_cos", "cos(target heading - drone yaw)"), ("facing_sin", "sin(target heading - drone yaw)"),
+            ("belief_entropy", "normalised entropy of the fused class belief, [0, 1]"),
+            ("measurement_entropy", "normalised entropy of this step's measurement, 1 if unseen"),
+            ("classified", "1 once the target is classified, else 0")]
+    if obs_dim == features.NUM_ARENA_FEATURES:
+        cols += [("target_arena_x", "target x / (arena_size / 2) - 1, world frame"),
+                 ("target_arena_y", "target y / (arena_size / 2) - 1, world frame"),
+                 ("drone_arena_x", "drone x / (arena_size / 2) - 1"), ("drone_arena_y", "drone y / (arena_size / 2) - 1"),
+                 ("drone_yaw_cos", "cos(drone yaw)"), ("drone_yaw_sin", "sin(drone yaw)")]
+    return [{"index": i, "name": n, "meaning": m} for i, (n, m) in enumerate(cols[:obs_dim])]
+
+
+def contract(trained, path: Path, seed_index: int) -> dict:
+    """What a flight stack needs to feed the exported graph and read its output."""
+    env = trained.env
+    return {
+        "format": "jaxclass.onnx_policy/1", "jaxclass_version": __version__,
+        "source": {"policy_file": str(path), "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+                   "network": trained.network, "network_config": dataclasses.asdict(trained.network_config)
+                   if dataclasses.is_dataclass(trained.network_config) else None, "seed_index": seed_index},
+        "inputs": {
+            "features": {"dtype": "float32", "shape": ["batch", "targets", env.obs_dim if env else features.NUM_FEATURES],
+                         "frame": "the drone's body frame: x forward, y left (jaxclass/features.py)",
+                         "columns": _feature_columns(env.obs_dim if env else features.NUM_FEATURES),
+                         "scales": {"obs_pos_scale_m": getattr(env, "obs_pos_scale", None),
+                                    "obs_vel_scale_m_per_s": getattr(env, "obs_vel_scale", None)}},
+            "mask": {"dtype": "bool", "shape": ["batch", "targets"],
+                     "meaning": "True for a real target, False for padding rows (their features are ignored); at "
+                                "least one True per row"}},
+        "outputs": {
+            "action": {"dtype": "float32", "shape": ["batch", 3], "bounds": [-1.0, 1.0],
+                       "meaning": "the viewpoint command evaluate flies: the mean of the policy's Gaussian clipped to "
+                                  "[-1, 1]^3, a displacement of the viewpoint (docs/api.md, the action)"},
+            "value": {"dtype": "float32", "shape": ["batch"], "meaning": "the critic's estimate of the return"}},
+        "environment": None if env is None else env.to_dict(),
+        "opset": OPSET,
+    }
+
+
+def act_function(trained, seed_index: int = 0):
+    """(features (B, M, F), mask (B, M)) -> (action (B, 3), value (B,)): the policy as evaluate flies it."""
+    from jaxclass import nets
+
+    seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
+    if not 0 <= seed_index < seeds:
+        raise ExportError(f"--seed-index must be in [0, {seeds - 1}] for this policy, got {seed_index}")
+    params = jax.tree_util.tree_map(lambda x: jnp.asarray(x[seed_index]), trained.params)
+    _, apply = nets.make(trained.network, trained.network_config)
+
+    def act(features, mask):
+        mean, _, value = jax.vmap(apply, in_axes=(None, 0, 0))(params, features, mask)
+        return jnp.clip(mean, -1.0, 1.0), value
+
+    return act
+
+
+def export(policy: str, out: str | Path, seed_index: int = 0) -> dict:
+    """Write `out/policy.onnx` and `out/contract.json` for shipped policy or run folder `policy`; the contract."""
+    trained, path = _source(policy)
+    if trained.network not in EXPORTABLE:
+        raise ExportError(f"--policy {policy}: network {trained.network!r} cannot be exported yet (exportable: "
+                          f"{', '.join(EXPORTABLE)}; the LSTM's state, the team's and the sequential single-target "
+                          "flight are not in the graph)")
+    try:
+        from jax2onnx import to_onnx
+    except ImportError:
+        raise ExportError("export needs the [deploy] extra: pip install -e '.[deploy]' (jax2onnx, onnx, onnxruntime)") \
+            from None
+    logging.getLogger("onnx_ir").setLevel(logging.ERROR)  # its serialiser warns about untyped shape constants
+    act = act_function(trained, seed_index)
+    terms = contract(trained, path, seed_index)
+    dim = terms["inputs"]["features"]["shape"][2]
+    model = to_onnx(act, [jax.ShapeDtypeStruct(("batch", "targets", dim), jnp.float32),
+                          jax.ShapeDtypeStruct(("batch", "targets"), jnp.bool_)],
+                    model_name=f"jaxclass_{trained.network}", opset=OPSET,
+                    input_names=["features", "mask"], output_names=["action", "value"])
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    files.atomic_write(out / ONNX_FILE, lambda f: f.write(model.SerializeToString()))
+    files.write_text(out / CONTRACT_FILE, json.dumps(terms, indent=1))
+    return terms
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = ArgumentParser(prog="python -m jaxclass export", description=__doc__.split("\n\n")[0],
+                        formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--policy", required=True, help="a shipped name (python -m jaxclass policies) or a run folder")
+    ap.add_argument("--out", type=Path, required=True, help="folder for policy.onnx and contract.json")
+    ap.add_argument("--seed-index", type=int, default=0, help="which training seed of the policy (default 0)")
+    args = ap.parse_args(argv)
+    try:
+        export(args.policy, args.out, args.seed_index)
+    except ExportError as err:
+        ap.error(str(err))
+    except OSError as err:
+        return write_failed(ap.prog, err, args.out)
+    print(f"wrote {args.out / ONNX_FILE} and {args.out / CONTRACT_FILE}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
