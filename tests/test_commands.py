@@ -11,16 +11,17 @@ from jaxclass.__main__ import COMMANDS, main
 def test_help_lists_every_command(capsys):
     assert main([]) == 0 and main(["--help"]) == 0
     out = capsys.readouterr().out
-    for name in ("train", "evaluate", "render", "demo"):
+    for name in ("train", "evaluate", "render", "demo", "policies", "export"):
         assert f"  {name}" in out
-    assert set(COMMANDS) == {"train", "evaluate", "render", "demo"}
+    assert set(COMMANDS) == {"train", "evaluate", "render", "demo", "policies", "export"}
 
 
 @pytest.mark.parametrize("name", sorted(COMMANDS))
 def test_dispatches_to_the_command(name, capsys):
     with pytest.raises(SystemExit) as e:
         main([name, "--help"])
-    assert e.value.code == 0 and f"python -m jaxclass.{name}" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert e.value.code == 0 and (f"python -m jaxclass.{name}" in out or f"python -m jaxclass {name}" in out)
 
 
 def test_unknown_command_exits_2():
