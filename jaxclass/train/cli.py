@@ -18,7 +18,7 @@ from pathlib import Path
 
 import jax
 
-from jaxclass import host_heap, launch, pretrained, settings
+from jaxclass import host_heap, launch, settings
 from jaxclass.command_line import ArgumentParser
 from jaxclass.files import WriteError, write_error
 from jaxclass.policies import teacher_policy
@@ -27,6 +27,8 @@ from jaxclass.ppo.trainer import check_shards
 from jaxclass.sim import EnvParams
 from jaxclass.sim.classifier import check_observation_files
 from jaxclass.train import run_folder
+from jaxclass.train.resume import (_check_resumed_layout, _follow_recorded_layout, _layout_given, _resumed_config,
+                                   saved_run_config)  # noqa: F401 (saved_run_config: read here since 2026-12-23)
 from jaxclass.train.loop import CHECKPOINT, NonFiniteLoss, run
 from jaxclass.train.warm_start import check_init_from
 from jaxclass.train.report import closing, closing_episodes, remember_closing, resumed_closing
@@ -182,85 +184,6 @@ def _check_flags(args, ap):
         except ValueError as err:
             ap.error(str(err))
     return job
-
-
-def saved_run_config(data) -> TrainConfig:
-    """The TrainConfig of a run folder's config.json. One written before `PPOConfig.last_chunk` existed
-    (2026-12-23) was trained with whole last chunks, so it continues with "whole" (docs/training.md)."""
-    config = TrainConfig.from_dict(data)
-    if isinstance(data, dict) and "last_chunk" not in data and "last_chunk" not in (data.get("ppo") or {}):
-        config = config.replace(ppo=dataclasses.replace(config.ppo, last_chunk="whole"))
-    return _renamed_shipped(config)
-
-
-def _renamed_shipped(config: TrainConfig) -> TrainConfig:
-    """A recorded run that names a shipped policy retired in 0.2.0 (`pretrained.RETIRED`) as its `init_from`
-    or teacher still resumes: the name is read as its successor, and one line says so (a resumed run needs
-    `init_from` only for its shapes; a distillation stage still to run would learn from the successor)."""
-    init_from = getattr(config.network.config, "init_from", "")
-    if init_from in pretrained.RETIRED:
-        new = pretrained.RETIRED[init_from][0]
-        print(f"note: network_config.init_from {init_from!r} was retired in 0.2.0, read as {new!r} (the same "
-              "network; a resumed run takes only its shapes)", file=sys.stderr)
-        config = config.replace(network=dataclasses.replace(
-            config.network, config=dataclasses.replace(config.network.config, init_from=new)))
-    if config.distill.teacher in pretrained.RETIRED:
-        new = pretrained.RETIRED[config.distill.teacher][0]
-        print(f"note: the teacher {config.distill.teacher!r} was retired in 0.2.0, read as {new!r}",
-              file=sys.stderr)
-        config = config.replace(distill=dataclasses.replace(config.distill, teacher=new))
-    return config
-
-
-def _resumed_config(folder: Path, ap) -> tuple[TrainConfig, dict]:
-    """The run's config and its checkpoint's metadata (exit 2 where the folder holds no run)."""
-    if not (folder / "config.json").exists():
-        ap.error(f"--resume {folder}: no config.json there (not a run folder)")
-    try:
-        config = saved_run_config(json.loads((folder / "config.json").read_text()))
-    except (ValueError, TypeError, json.JSONDecodeError) as err:
-        ap.error(f"--resume {folder}: {err}")
-    try:
-        meta = checkpoint.read_meta(folder / CHECKPOINT)
-    except checkpoint.ArtifactError as err:
-        ap.error(f"--resume: {err}")
-    return config, meta
-
-
-def _recorded_layout(meta: dict) -> tuple[int, int | None, str | None]:
-    """(processes, devices in all, backend) a checkpoint was written on (None: not recorded, before 2026-12-25)."""
-    return int(meta.get("processes", 1)), meta.get("devices"), meta.get("backend")
-
-
-def _layout_given(args, job) -> bool:
-    return args.cpu_devices is not None or args.local_processes is not None or job is not None
-
-
-def _follow_recorded_layout(args, meta: dict) -> None:
-    """A bare --resume continues on the layout the run recorded: its processes and devices per process."""
-    processes, devices, _ = _recorded_layout(meta)
-    if args.local_processes is None and processes > 1:
-        args.local_processes = processes
-    if args.cpu_devices is None and devices:
-        args.cpu_devices = str(max(1, devices // processes))
-
-
-def _check_resumed_layout(args, ap, meta: dict, job, given: bool) -> None:
-    """After JAX started: the layout now against the recorded one. A difference the user asked for is said
-    in one line (the numerics will differ); one that came unasked (another backend, XLA_FLAGS) exits 2."""
-    processes, devices, backend = _recorded_layout(meta)
-    now = (jax.process_count(), jax.device_count(), jax.default_backend())
-    then = (processes, devices or now[1], backend or now[2])
-    if now == then:
-        return
-    what = "{} process(es), {} {} device(s)"
-    if not given:
-        ap.error(f"--resume {args.resume}: the run was trained on {what.format(*then)}, this machine gives "
-                 f"{what.format(*now)}; pass --cpu-devices N (and --local-processes) to continue on another layout "
-                 "(its numerics will differ from the uninterrupted run's)")
-    if jax.process_index() == 0:
-        print(f"note: the run was trained on {what.format(*then)} and continues on {what.format(*now)}: its "
-              "numerics will differ from the uninterrupted run's", file=sys.stderr, flush=True)
 
 
 def _request_devices(args, ap, config) -> None:
