@@ -24,13 +24,18 @@ def _cell(held: dict | None, dynamics: str) -> str:
     return " / ".join(f"{held[dynamics][n]:.1f}" if n in held[dynamics] else "-" for n in COUNTS)
 
 
+def _targets(t: dict) -> str:
+    lo, hi = t["targets"]
+    return f"{hi} target{'s' if hi > 1 else ''}" if lo == hi else f"{lo}-{hi} targets"
+
+
 def compact(rows: list[dict]) -> str:
     """The zoo in four columns (the front page's): policy, use, network, what it was trained on."""
     lines = ["| policy | use it for | network | trained on (last stage) |", "|---|---|---|---|"]
     for r in rows:
         t = r["trained_on"]
         name = f"**`{r['name']}`**" if r["recommended"] else f"`{r['name']}`"
-        on = (f"{t['targets'][0]}-{t['targets'][1]} targets, {t['observation_model']} model"
+        on = (f"{_targets(t)}, {t['observation_model']} model"
               + (f", {t['drones']} drones" if t["drones"] > 1 else ""))
         lines.append(f"| {name} | {r['role']} | {r['network']} | {on} |")
     return "\n".join(lines)
@@ -43,7 +48,7 @@ def markdown(rows: list[dict]) -> str:
              "|---|---|---|---|---|---|---|"]
     for r in rows:
         t = r["trained_on"]
-        on = (f"{t['targets'][0]}-{t['targets'][1]} targets, {t['dynamics']}, {t['observation_model']} model"
+        on = (f"{_targets(t)}, {t['dynamics']}, {t['observation_model']} model"
               + (f", {t['drones']} drones" if t["drones"] > 1 else ""))
         name = f"**`{r['name']}`**" if r["recommended"] else f"`{r['name']}`"
         wall = f"; last stage {r['train_wall_s'] / 60:.0f} min per seed on {r['machine']}" if r["train_wall_s"] else ""
