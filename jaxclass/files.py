@@ -48,31 +48,9 @@ def write_error(path: str | os.PathLike, err: OSError) -> WriteError:
     return WriteError(err.errno, f"could not write {path}: {err.strerror or err}")
 
 
-def atomic_write(path: str | os.PathLike, write: Callable) -> None:
-    """`write(f)` into a temporary file beside `path`, fsync, then rename it over `path`. On any
-    failure (an OSError becomes `WriteError`, an interrupt stays one) the temporary file is removed
-    and `path` keeps its previous content."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp")
-    try:
-        with open(tmp, "wb") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException as err:
-        tmp.unlink(missing_ok=True)
-        if isinstance(err, OSError):
-            raise write_error(path, err) from None
-        raise
-
-
-def atomic_save(path: str | os.PathLike, save: Callable) -> None:
-    """`save(tmp)` writes a file at the path it is given (a figure, an animation: writers that pick the format
-    from the suffix); it goes to a temporary name with `path`'s suffix, then is renamed over `path`. On any
-    failure the temporary file is removed (an OSError becomes `WriteError`)."""
-    path = Path(path)
-    tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+def _via_temporary(path: Path, tmp: Path, save: Callable) -> None:
+    """`save(tmp)`, then rename `tmp` over `path`; on any failure `tmp` is removed and `path` keeps its
+    previous content (an OSError becomes `WriteError`, an interrupt stays one)."""
     try:
         save(tmp)
         os.replace(tmp, path)
@@ -81,6 +59,29 @@ def atomic_save(path: str | os.PathLike, save: Callable) -> None:
         if isinstance(err, OSError):
             raise write_error(path, err) from None
         raise
+
+
+def atomic_write(path: str | os.PathLike, write: Callable) -> None:
+    """`write(f)` into a temporary file beside `path`, fsync, then rename it over `path`. On any
+    failure (an OSError becomes `WriteError`, an interrupt stays one) the temporary file is removed
+    and `path` keeps its previous content."""
+    path = Path(path)
+
+    def save(tmp: Path) -> None:
+        with open(tmp, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+
+    _via_temporary(path, path.with_name(f".{path.name}.tmp"), save)
+
+
+def atomic_save(path: str | os.PathLike, save: Callable) -> None:
+    """`save(tmp)` writes a file at the path it is given (a figure, an animation: writers that pick the format
+    from the suffix); it goes to a temporary name with `path`'s suffix, then is renamed over `path`. On any
+    failure the temporary file is removed (an OSError becomes `WriteError`)."""
+    path = Path(path)
+    _via_temporary(path, path.with_name(f".{path.stem}.tmp{path.suffix}"), save)
 
 
 def append_text(path: str | os.PathLike, text: str) -> None:
