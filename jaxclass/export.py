@@ -1,18 +1,19 @@
 """Export a policy to ONNX for a flight stack without JAX: `python -m jaxclass export --policy NAME|RUN_FOLDER --out DIR`.
 
-Writes `DIR/policy.onnx` and `DIR/contract.json`. The graph takes the observation by the names of
-`jaxclass.sim.Observation`'s fields, `features` float32 (batch, targets, features) and `mask` bool
-(batch, targets), the batch and target axes dynamic, and returns `action` float32 (batch, 3), the
-action `evaluate` flies (the mean of the policy's Gaussian clipped to [-1, 1]), and `value`
+Writes `DIR/policy.onnx` and `DIR/contract.json`; `--detector` writes the CNN instead (`DIR/detector.onnx`
+and `DIR/detector_contract.json`: crops -> calibrated class probabilities). The policy's graph takes the
+observation by the names of `jaxclass.sim.Observation`'s fields, `features` float32 (batch, targets,
+features) and `mask` bool (batch, targets), the batch and target axes dynamic, and returns `action` float32
+(batch, 3), the action `evaluate` flies (the mean of the policy's Gaussian clipped to [-1, 1]), and `value`
 float32 (batch,), the critic. `contract.json` says what a flight stack needs to feed it: each feature
 column's meaning and scaling, the mask, the action's meaning and bounds, the environment the policy was
 trained on, the jaxclass version and the sha256 of the source policy file.
 
-The converter is jax2onnx (the `[deploy]` extra: jax2onnx, onnx, onnxruntime): it traces the same
-`apply` that training and evaluation run, so there is no second implementation of the network to keep
-in step. Set networks without memory (`attention`, `deepsets`) export; the LSTM (recurrent state), the
-team network, the single-target network (flown through the sequential extension), the search and the
-hand-written rule answer with one line, exit 2.
+The converter is jax2onnx (the `[deploy]` extra: jax2onnx, onnx, onnxruntime): it traces the same `apply`
+that training and evaluation run, so there is no second implementation of the network to keep in step. Set
+networks without memory (`attention`, `deepsets`) export; the LSTM (recurrent state), the team network, the
+single-target network (flown through the sequential extension), the search and the hand-written rule answer
+with one line, exit 2.
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ from jaxclass.command_line import ArgumentParser, write_failed
 
 EXPORTABLE = ("attention", "deepsets")
 ONNX_FILE, CONTRACT_FILE = "policy.onnx", "contract.json"
+DETECTOR_FILE, DETECTOR_CONTRACT_FILE = "detector.onnx", "detector_contract.json"
+RULES = ("search", "handcrafted", "sequential")  # evaluate's policies that are programs, not networks
 OPSET = 21
 
 
@@ -49,6 +52,9 @@ def _source(policy: str):
         if not path.exists():
             raise ExportError(f"--policy {policy}: no {files.POLICY_FILE} there (has its training ended?)")
         return load_policy(path), path
+    if policy in RULES:
+        raise ExportError(f"--policy {policy}: a program run by the host (planning or a rule), not a network; only "
+                          f"trained networks export ({', '.join(EXPORTABLE)})")
     if policy in pretrained.RETIRED:
         raise ExportError(f"--policy: {pretrained.retired_message(policy)}")
     if policy not in pretrained.available():
@@ -94,7 +100,11 @@ def contract(trained, path: Path, seed_index: int) -> dict:
         "outputs": {
             "action": {"dtype": "float32", "shape": ["batch", 3], "bounds": [-1.0, 1.0],
                        "meaning": "the viewpoint command evaluate flies: the mean of the policy's Gaussian clipped to "
-                                  "[-1, 1]^3, a displacement of the viewpoint (docs/api.md, the action)"},
+                                  "[-1, 1]^3, a displacement of the viewpoint (docs/api.md, the action)",
+                       "viewpoint": {"dx_dy_m": "action[:2] * max_step_m, in the body frame (x forward, y left)",
+                                     "dyaw_rad": "action[2] * max_dyaw_rad",
+                                     "max_step_m": None if env is None else env.max_step_m,
+                                     "max_dyaw_rad": None if env is None else env.max_dyaw}},
             "value": {"dtype": "float32", "shape": ["batch"], "meaning": "the critic's estimate of the return"}},
         "environment": None if env is None else env.to_dict(),
         "opset": OPSET,
@@ -118,6 +128,22 @@ def act_function(trained, seed_index: int = 0):
     return act
 
 
+def _converter():
+    try:
+        from jax2onnx import to_onnx
+    except ImportError:
+        raise ExportError("export needs the [deploy] extra: pip install -e '.[deploy]' (jax2onnx, onnx, onnxruntime)") \
+            from None
+    logging.getLogger("onnx_ir").setLevel(logging.ERROR)  # its serialiser warns about untyped shape constants
+    return to_onnx
+
+
+def _write(out: Path, onnx_name: str, model, contract_name: str, terms: dict) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    files.atomic_write(out / onnx_name, lambda f: f.write(model.SerializeToString()))
+    files.write_text(out / contract_name, json.dumps(terms, indent=1))
+
+
 def export(policy: str, out: str | Path, seed_index: int = 0) -> dict:
     """Write `out/policy.onnx` and `out/contract.json` for shipped policy or run folder `policy`; the contract."""
     trained, path = _source(policy)
@@ -125,12 +151,7 @@ def export(policy: str, out: str | Path, seed_index: int = 0) -> dict:
         raise ExportError(f"--policy {policy}: network {trained.network!r} cannot be exported yet (exportable: "
                           f"{', '.join(EXPORTABLE)}; the LSTM's state, the team's and the sequential single-target "
                           "flight are not in the graph)")
-    try:
-        from jax2onnx import to_onnx
-    except ImportError:
-        raise ExportError("export needs the [deploy] extra: pip install -e '.[deploy]' (jax2onnx, onnx, onnxruntime)") \
-            from None
-    logging.getLogger("onnx_ir").setLevel(logging.ERROR)  # its serialiser warns about untyped shape constants
+    to_onnx = _converter()
     act = act_function(trained, seed_index)
     terms = contract(trained, path, seed_index)
     dim = terms["inputs"]["features"]["shape"][2]
@@ -138,27 +159,80 @@ def export(policy: str, out: str | Path, seed_index: int = 0) -> dict:
                           jax.ShapeDtypeStruct(("batch", "targets"), jnp.bool_)],
                     model_name=f"jaxclass_{trained.network}", opset=OPSET,
                     input_names=["features", "mask"], output_names=["action", "value"])
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    files.atomic_write(out / ONNX_FILE, lambda f: f.write(model.SerializeToString()))
-    files.write_text(out / CONTRACT_FILE, json.dumps(terms, indent=1))
+    _write(Path(out), ONNX_FILE, model, CONTRACT_FILE, terms)
+    return terms
+
+
+def detector_function(weights: str = ""):
+    """crops (B, S, S) -> probabilities (B, 11) of the CNN `weights` ("" = shipped), calibrated as
+    the simulator reads it (softmax of logits / the fitted temperature; `cnn_calibrated=True`)."""
+    from jaxclass.perception.cnn import cnn_logits, load_cnn, pool_by_reshape
+
+    params, config = load_cnn(weights)
+
+    def probs(crops):
+        return jax.nn.softmax(cnn_logits(params, crops, pool=pool_by_reshape) / config.temperature, axis=-1)
+
+    return probs, config
+
+
+def detector_contract(weights: str = "") -> dict:
+    from jaxclass.perception import cnn, crop
+
+    _, config = cnn.load_cnn(weights)
+    path = Path(weights) if weights else cnn.WEIGHTS_FILE
+    s = config.crop_px
+    return {
+        "format": "jaxclass.onnx_detector/1", "jaxclass_version": __version__,
+        "source": {"weights_file": str(path), "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+                   "config": dataclasses.asdict(config)},
+        "inputs": {"crops": {
+            "dtype": "float32", "shape": ["batch", s, s], "channels": "one grey channel, rows top to bottom",
+            "value_range": f"background 0.0, target body {crop.PLATE}, ink 1.0, plus sensor noise (not clipped)",
+            "window": "the square image window centred on the projected digit centre, side = the digit's projected "
+                      f"height, resampled to {s} x {s} (jaxclass/perception/crop.py, docs/perception.md)"}},
+        "outputs": {"probs": {
+            "dtype": "float32", "shape": ["batch", config.num_classes + 1],
+            "meaning": f"softmax over digits 0..{config.num_classes - 1} and a last 'no digit' class, logits divided by "
+                       f"the fitted temperature {config.temperature:.6g} (calibrated as shipped)",
+            "reading": "the simulator keeps the episode's C digits and 'no digit', renormalises, and reads the top digit "
+                       "only where it beats 'no digit' and 1/C (jaxclass.perception.reading.reading_from_probs)"}},
+        "opset": OPSET,
+    }
+
+
+def export_detector(out: str | Path, weights: str = "") -> dict:
+    """Write `out/detector.onnx` and `out/detector_contract.json` for CNN weights ("" = shipped); the contract."""
+    to_onnx = _converter()
+    probs, config = detector_function(weights)
+    terms = detector_contract(weights)
+    model = to_onnx(probs, [jax.ShapeDtypeStruct(("batch", config.crop_px, config.crop_px), jnp.float32)],
+                    model_name="jaxclass_detector", opset=OPSET, input_names=["crops"], output_names=["probs"])
+    _write(Path(out), DETECTOR_FILE, model, DETECTOR_CONTRACT_FILE, terms)
     return terms
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = ArgumentParser(prog="python -m jaxclass export", description=__doc__.split("\n\n")[0],
                         formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--policy", required=True, help="a shipped name (python -m jaxclass policies) or a run folder")
+    what = ap.add_mutually_exclusive_group(required=True)
+    what.add_argument("--policy", help="a shipped name (python -m jaxclass policies) or a run folder")
+    what.add_argument("--detector", nargs="?", const="", metavar="WEIGHTS",
+                      help="the CNN detector instead (the shipped weights, or a weights file)")
     ap.add_argument("--out", type=Path, required=True, help="folder for policy.onnx and contract.json")
     ap.add_argument("--seed-index", type=int, default=0, help="which training seed of the policy (default 0)")
     args = ap.parse_args(argv)
     try:
-        export(args.policy, args.out, args.seed_index)
-    except ExportError as err:
+        if args.detector is not None:
+            export_detector(args.out, args.detector)
+        else:
+            export(args.policy, args.out, args.seed_index)
+    except (ExportError, files.ArtifactError) as err:
         ap.error(str(err))
     except OSError as err:
         return write_failed(ap.prog, err, args.out)
-    print(f"wrote {args.out / ONNX_FILE} and {args.out / CONTRACT_FILE}")
+    names = (DETECTOR_FILE, DETECTOR_CONTRACT_FILE) if args.detector is not None else (ONNX_FILE, CONTRACT_FILE)
+    print(f"wrote {args.out / names[0]} and {args.out / names[1]}")
     return 0
 
 

@@ -148,7 +148,7 @@ FILE_SECONDS = {
     "test_render.py": 23, "test_examples.py": 22, "test_fusion.py": 22, "test_multi_agent.py": 20,
     "test_train_env.py": 20, "test_classifier.py": 19, "test_pose_library.py": 19, "test_conflation.py": 17,
     "test_reset.py": 15, "test_observation_model.py": 12, "test_occlusion.py": 8, "test_planner.py": 6,
-    "test_commands.py": 5, "test_run_folder.py": 30, "test_zoo.py": 15, "test_export.py": 8, "test_tables.py": 6,
+    "test_commands.py": 5, "test_run_folder.py": 30, "test_zoo.py": 15, "test_export.py": 14, "test_tables.py": 6,
     "test_readme.py": 1, "test_train_report.py": 1,
     "test_export_pretrained.py": 3, "test_quadrotor_env.py": 20, "test_params.py": 5,
     "test_pool_results.py": 2, "test_settings.py": 1, "test_structure.py": 1, "test_top_down.py": 1,

@@ -73,12 +73,20 @@ def _pool(x):
     return jax.lax.reduce_window(x, -jnp.inf, jax.lax.max, (1, 2, 2, 1), (1, 2, 2, 1), "VALID")
 
 
-def cnn_logits(params: dict, crops: jnp.ndarray) -> jnp.ndarray:
+def pool_by_reshape(x):
+    """2x2 max-pooling (stride 2) of NHWC `x` as a reshape and a max: the same values as `_pool`
+    (sides are even), in the ops ONNX exporters translate (`jaxclass.export`'s detector; jax2onnx
+    0.17 writes `_pool`'s reduce_window as a MaxPool onnxruntime refuses)."""
+    n, h, w, c = x.shape
+    return jnp.max(x.reshape(n, h // 2, 2, w // 2, 2, c), axis=(2, 4))
+
+
+def cnn_logits(params: dict, crops: jnp.ndarray, pool=_pool) -> jnp.ndarray:
     """Logits (..., num_classes + 1) of crops (..., S, S), the last one "no digit"; any leading axes."""
     lead = crops.shape[:-2]
     x = crops.reshape((-1,) + crops.shape[-2:] + (1,))
-    x = _pool(_conv(x, params["conv1"]))
-    x = _pool(_conv(x, params["conv2"]))
+    x = pool(_conv(x, params["conv1"]))
+    x = pool(_conv(x, params["conv2"]))
     x = x.reshape(x.shape[0], -1)
     x = jax.nn.relu(x @ params["dense"]["w"] + params["dense"]["b"])
     return (x @ params["out"]["w"] + params["out"]["b"]).reshape(lead + (-1,))
