@@ -71,9 +71,16 @@ class OnnxPolicy:
         self.session = ort.InferenceSession(str(folder / "policy.onnx"), options, providers=["CPUExecutionProvider"])
 
     def act(self, features: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(action (B, 3) in [-1, 1], value (B,)) of a batch of observations (B, M, F), (B, M)."""
-        action, value = self.session.run(None, {"features": np.asarray(features, np.float32),
-                                                "mask": np.asarray(mask, bool)})
+        """(action (B, 3) in [-1, 1], value (B,)) of a batch of observations (B, M, F), (B, M); rows
+        padded (mask False) where the contract fixes the target axis (the LSTM's)."""
+        features, mask = np.asarray(features, np.float32), np.asarray(mask, bool)
+        targets = self.contract["inputs"]["features"]["shape"][1]
+        if isinstance(targets, int):
+            if features.shape[1] > targets:
+                raise ValueError(f"this policy takes at most {targets} targets, got {features.shape[1]}")
+            extra = targets - features.shape[1]
+            features, mask = np.pad(features, ((0, 0), (0, extra), (0, 0))), np.pad(mask, ((0, 0), (0, extra)))
+        action, value = self.session.run(None, {"features": features, "mask": mask})
         return action, value
 
     def command(self, drone: dict, targets: dict) -> dict:

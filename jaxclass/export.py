@@ -11,9 +11,10 @@ trained on, the jaxclass version and the sha256 of the source policy file.
 
 The converter is jax2onnx (the `[deploy]` extra: jax2onnx, onnx, onnxruntime): it traces the same `apply`
 that training and evaluation run, so there is no second implementation of the network to keep in step. Set
-networks without memory (`attention`, `deepsets`) export; the LSTM (recurrent state), the team network, the
-single-target network (flown through the sequential extension), the search and the hand-written rule answer
-with one line, exit 2.
+networks `attention`, `deepsets` and `lstm` export (the LSTM reads one observation's targets as a sequence
+sorted by distance and keeps no state between steps; its target axis is fixed at `max_targets`); the team
+network, the single-target network (flown through the sequential extension), the search and the
+hand-written rule answer with one line, exit 2.
 """
 
 from __future__ import annotations
@@ -32,9 +33,14 @@ import jax.numpy as jnp
 from jaxclass import __version__, features, files, pretrained
 from jaxclass.command_line import ArgumentParser, write_failed
 
-EXPORTABLE = ("attention", "deepsets")
+EXPORTABLE = ("attention", "deepsets", "lstm")
 ONNX_FILE, CONTRACT_FILE = "policy.onnx", "contract.json"
 DETECTOR_FILE, DETECTOR_CONTRACT_FILE = "detector.onnx", "detector_contract.json"
+# networks whose target axis is fixed (pad with mask False): the LSTM sorts its targets by distance, and
+# jax2onnx 0.17 converts a sort only along a static axis. Its length: `--max-targets`, by default the
+# larger of the training environment's max_targets and the 40 the zoo evaluates at.
+STATIC_TARGETS = ("lstm",)
+STATIC_TARGETS_DEFAULT = 40
 RULES = ("search", "handcrafted", "sequential")  # evaluate's policies that are programs, not networks
 OPSET = 21
 
@@ -80,23 +86,28 @@ def _feature_columns(obs_dim: int) -> list[dict]:
     return [{"index": i, "name": n, "meaning": m} for i, (n, m) in enumerate(cols[:obs_dim])]
 
 
-def contract(trained, path: Path, seed_index: int) -> dict:
+def contract(trained, path: Path, seed_index: int, max_targets: int | None = None) -> dict:
     """What a flight stack needs to feed the exported graph and read its output."""
     env = trained.env
+    dim = env.obs_dim if env else features.NUM_FEATURES
+    targets = "targets"
+    if trained.network in STATIC_TARGETS:
+        targets = max_targets or max(getattr(env, "max_targets", 0), STATIC_TARGETS_DEFAULT)
     return {
         "format": "jaxclass.onnx_policy/1", "jaxclass_version": __version__,
         "source": {"policy_file": str(path), "sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
                    "network": trained.network, "network_config": dataclasses.asdict(trained.network_config)
                    if dataclasses.is_dataclass(trained.network_config) else None, "seed_index": seed_index},
         "inputs": {
-            "features": {"dtype": "float32", "shape": ["batch", "targets", env.obs_dim if env else features.NUM_FEATURES],
+            "features": {"dtype": "float32", "shape": ["batch", targets, dim],
                          "frame": "the drone's body frame: x forward, y left (jaxclass/features.py)",
-                         "columns": _feature_columns(env.obs_dim if env else features.NUM_FEATURES),
+                         "columns": _feature_columns(dim),
                          "scales": {"obs_pos_scale_m": getattr(env, "obs_pos_scale", None),
                                     "obs_vel_scale_m_per_s": getattr(env, "obs_vel_scale", None)}},
-            "mask": {"dtype": "bool", "shape": ["batch", "targets"],
+            "mask": {"dtype": "bool", "shape": ["batch", targets],
                      "meaning": "True for a real target, False for padding rows (their features are ignored); at "
-                                "least one True per row"}},
+                                "least one True per row" + ("" if targets == "targets" else
+                                f"; the target axis is fixed: pad to {targets} rows with mask False")}},
         "outputs": {
             "action": {"dtype": "float32", "shape": ["batch", 3], "bounds": [-1.0, 1.0],
                        "meaning": "the viewpoint command evaluate flies: the mean of the policy's Gaussian clipped to "
@@ -144,19 +155,22 @@ def _write(out: Path, onnx_name: str, model, contract_name: str, terms: dict) ->
     files.write_text(out / contract_name, json.dumps(terms, indent=1))
 
 
-def export(policy: str, out: str | Path, seed_index: int = 0) -> dict:
-    """Write `out/policy.onnx` and `out/contract.json` for shipped policy or run folder `policy`; the contract."""
+def export(policy: str, out: str | Path, seed_index: int = 0, max_targets: int | None = None) -> dict:
+    """Write `out/policy.onnx` and `out/contract.json` for shipped policy or run folder `policy`; the contract.
+    `max_targets` fixes the target axis of networks that need it (`STATIC_TARGETS`)."""
+    if max_targets is not None and not 1 <= max_targets <= 10_000:
+        raise ExportError(f"--max-targets must be in [1, 10000], got {max_targets}")
     trained, path = _source(policy)
     if trained.network not in EXPORTABLE:
         raise ExportError(f"--policy {policy}: network {trained.network!r} cannot be exported yet (exportable: "
-                          f"{', '.join(EXPORTABLE)}; the LSTM's state, the team's and the sequential single-target "
-                          "flight are not in the graph)")
+                          f"{', '.join(EXPORTABLE)}; the team's observation and the sequential single-target flight are "
+                          "not in the graph)")
     to_onnx = _converter()
     act = act_function(trained, seed_index)
-    terms = contract(trained, path, seed_index)
-    dim = terms["inputs"]["features"]["shape"][2]
-    model = to_onnx(act, [jax.ShapeDtypeStruct(("batch", "targets", dim), jnp.float32),
-                          jax.ShapeDtypeStruct(("batch", "targets"), jnp.bool_)],
+    terms = contract(trained, path, seed_index, max_targets)
+    _, targets, dim = terms["inputs"]["features"]["shape"]
+    model = to_onnx(act, [jax.ShapeDtypeStruct(("batch", targets, dim), jnp.float32),
+                          jax.ShapeDtypeStruct(("batch", targets), jnp.bool_)],
                     model_name=f"jaxclass_{trained.network}", opset=OPSET,
                     input_names=["features", "mask"], output_names=["action", "value"])
     _write(Path(out), ONNX_FILE, model, CONTRACT_FILE, terms)
@@ -221,12 +235,14 @@ def main(argv: list[str] | None = None) -> int:
                       help="the CNN detector instead (the shipped weights, or a weights file)")
     ap.add_argument("--out", type=Path, required=True, help="folder for policy.onnx and contract.json")
     ap.add_argument("--seed-index", type=int, default=0, help="which training seed of the policy (default 0)")
+    ap.add_argument("--max-targets", type=int, help="the fixed target axis of the LSTM's graph (default: the larger of "
+                    f"its training max_targets and {STATIC_TARGETS_DEFAULT}); the other networks take any number")
     args = ap.parse_args(argv)
     try:
         if args.detector is not None:
             export_detector(args.out, args.detector)
         else:
-            export(args.policy, args.out, args.seed_index)
+            export(args.policy, args.out, args.seed_index, args.max_targets)
     except (ExportError, files.ArtifactError) as err:
         ap.error(str(err))
     except OSError as err:

@@ -39,7 +39,15 @@ def _observations(dynamics: str, n: int, per_count: int, seed: int):
     return out
 
 
-@pytest.fixture(scope="module", params=["attention", "deepsets"])
+def _padded(features, mask, targets):
+    """Rows padded to a static target axis (an int in the contract), as a flight stack pads them."""
+    if targets == "targets":
+        return features, mask
+    extra = targets - features.shape[1]
+    return (np.pad(features, ((0, 0), (0, extra), (0, 0))), np.pad(mask, ((0, 0), (0, extra))))
+
+
+@pytest.fixture(scope="module", params=["attention", "deepsets", "lstm"])
 def exported(request, tmp_path_factory):
     out = tmp_path_factory.mktemp(request.param)
     terms = export.export(request.param, out)
@@ -58,7 +66,8 @@ def test_onnx_action_equals_the_jax_policy_on_simulator_observations(exported):
     seen, worst = 0, 0.0
     for dynamics in ("constant_velocity", "social_forces"):
         for features, mask in _observations(dynamics, 4, 90, seed=7):
-            got_action, got_value = session.run(None, {"features": features, "mask": mask})
+            padded, padded_mask = _padded(features, mask, terms["inputs"]["features"]["shape"][1])
+            got_action, got_value = session.run(None, {"features": padded, "mask": padded_mask})
             want = np.asarray(act(jnp.asarray(features), jnp.asarray(mask)))
             assert got_action.shape == want.shape == (len(features), 3) and got_value.shape == (len(features),)
             worst = max(worst, float(np.abs(got_action - want).max()))
@@ -78,7 +87,8 @@ def test_the_contract_says_what_to_feed(exported):
     assert terms["outputs"]["action"]["bounds"] == [-1.0, 1.0] and terms["environment"]["arena_size"] > 0
 
 
-@pytest.mark.parametrize("policy, says", [("lstm", "cannot be exported yet"), ("attention_team", "cannot be exported"),
+@pytest.mark.parametrize("policy, says", [("single_target", "cannot be exported yet"),
+                                          ("attention_team", "cannot be exported"),
                                           ("attention_exit", "retired in 0.2.0"), ("nosuch", "must be a shipped"),
                                           ("search", "not a network")])
 def test_what_cannot_be_exported_is_one_line(policy, says, tmp_path):
