@@ -39,7 +39,7 @@ print(json.dumps({"ms": out, "rss_mb": rss}))
 
 _JAX = """
 import json, sys, time, numpy as np, jax, jax.numpy as jnp
-from jaxclass.export import _source, act_function
+from jaxclass.cli.export import _source, act_function
 trained, _ = _source(sys.argv[1]); act = jax.jit(act_function(trained, 0))
 data = np.load(sys.argv[2]); calls = int(sys.argv[3]); out = {}
 for n in json.loads(sys.argv[4]):
@@ -82,7 +82,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT))
     from benchmarks import machine
-    from jaxclass import export
+    from jaxclass.cli import export
 
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)

@@ -1,4 +1,4 @@
-"""What keeping the C heap (`jaxclass.host_heap`) buys `python -m jaxclass.train`, side by side in one run.
+"""What keeping the C heap (`jaxclass.cli.host_heap`) buys `python -m jaxclass.train`, side by side in one run.
 
     python benchmarks/host_heap.py [--workloads dagger,ppo] [--dagger-updates 4] [--ppo-updates 8]
 

@@ -8,7 +8,7 @@ Trains with `jaxclass.train.run` itself (the program `python -m jaxclass.train` 
 and at the given step counts evaluates every seed on fixed episodes: `--episodes` per target count
 in `--eval-targets`, constant-velocity targets, first-order drone, % classified at 75 s, with the
 mean action and with the stochastic policy. The evaluation episodes come from `--eval-seed`
-(default 777), decided before any variant was run and different from `jaxclass.evaluate`'s
+(default 777), decided before any variant was run and different from `jaxclass.cli.evaluate`'s
 default seed 0, so choosing a recipe here does not tune it to the final evaluation's episodes.
 Wall time counts training only (evaluation time is subtracted). Writes
 benchmarks/results/learning_efficiency/<name>.json (machine named); `--table` prints the markdown
@@ -28,10 +28,11 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks.machine import describe, headline, write_result  # noqa: E402
 from jaxclass import train  # noqa: E402
+from jaxclass.cli import train as train_cli  # noqa: E402
 from jaxclass.files import ArtifactError  # noqa: E402
 from jaxclass.policies import load_policy  # noqa: E402
-from jaxclass.rollout import run_network_episodes
-from jaxclass.sim import EnvParams
+from jaxclass.evaluation.rollout import run_network_episodes  # noqa: E402
+from jaxclass.sim import EnvParams  # noqa: E402
 
 RESULTS = Path(__file__).parent / "results" / "learning_efficiency"
 T_INDEX = 299  # step whose end is 75 s at dt = 0.25 s
@@ -190,7 +191,7 @@ def evaluate_run(args, ap) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = train.make_parser()
+    ap = train_cli.make_parser()
     ap.prog = "python benchmarks/learning_efficiency.py"
     ap.description = __doc__.split("\n\n")[0]
     ap.add_argument("--name", help="variant name (file name of its result)")
@@ -217,7 +218,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--name is required (or --table)")
     if args.episodes < 1:
         ap.error(f"--episodes must be >= 1, got {args.episodes}")
-    config = train.config_from_args(args, ap)
+    config = train_cli.config_from_args(args, ap)
     total = sum(config.ppo.updates_in(p) * config.ppo.steps_per_update for p in
                 ((train.distill_phase(config),) if config.distill.steps else ()) + config.ppo.phases)
     try:

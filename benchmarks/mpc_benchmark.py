@@ -28,7 +28,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine  # noqa: E402
-from jaxclass import launch  # noqa: E402
+from jaxclass.train import launch  # noqa: E402
 from jaxclass.mpc import (MPCParams, QuadrotorParams, batch_mpc_step, closed_loop, hover_state,  # noqa: E402
                           init_solver, mpc_step)
 from jaxclass.mpc.lqr import closed_loop_lqr, gain  # noqa: E402

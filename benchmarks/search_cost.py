@@ -2,7 +2,7 @@
 
     python benchmarks/search_cost.py [--targets 20,40] [--episodes 8] [--settings "samples=16;samples=32"]
 
-Times what `python -m jaxclass.evaluate --policy search` runs (`jaxclass.rollout.run_episodes`
+Times what `python -m jaxclass.evaluate --policy search` runs (`jaxclass.evaluation.rollout.run_episodes`
 over a batch of episodes, compiled first and excluded) for the default settings and each
 `;`-separated variation of them, beside the shipped attention policy itself in the same run:
 ms per decision (one policy step of one episode, episodes batched as the evaluation batches them)
@@ -24,7 +24,7 @@ from benchmarks import machine  # noqa: E402
 from jaxclass import settings  # noqa: E402
 from jaxclass.policies.by_name import search_policies  # noqa: E402
 from jaxclass.policies.networks import load_shipped  # noqa: E402
-from jaxclass.rollout import run_episodes  # noqa: E402
+from jaxclass.evaluation.rollout import run_episodes  # noqa: E402
 
 
 def _ms_per_decision(policy, params, episodes: int) -> float:

@@ -116,7 +116,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
     args = ap.parse_args(argv)
     from jaxclass.ppo import DistillConfig, Phase
-    from jaxclass.train_config import PRESETS
+    from jaxclass.train.config import PRESETS
 
     if args.preset not in PRESETS:
         ap.error(f"--preset must be one of {sorted(PRESETS)}, got {args.preset!r}")
@@ -129,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
                               ppo=base.ppo.replace(updates_per_chunk=args.updates_per_chunk, phases=phases))
     except ValueError as err:
         ap.error(str(err))
-    from jaxclass import launch
+    from jaxclass.train import launch
 
     devices = launch.auto_cpu_devices(config.ppo.num_envs, config.ppo.minibatch_size)
     cli_env = dict(os.environ)  # the CLIs choose their own devices

@@ -18,7 +18,7 @@ from pathlib import Path
 from jaxclass import train
 from jaxclass.ppo import DistillConfig, Phase
 from jaxclass.sim import EnvParams
-from jaxclass.train_config import PRESETS, TrainConfig
+from jaxclass.train.config import PRESETS, TrainConfig
 
 
 def config_for(steps: int) -> TrainConfig:

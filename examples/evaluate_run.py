@@ -2,7 +2,7 @@
 
     python examples/evaluate_run.py RUN_FOLDER [--targets 5,10] [--episodes 16] [--out eval-run]
 
-`jaxclass.evaluate.main` is `python -m jaxclass.evaluate`: every policy named in `--policy` (a
+`jaxclass.cli.evaluate.main` is `python -m jaxclass.evaluate`: every policy named in `--policy` (a
 built-in rule, a shipped network, a run folder of `python -m jaxclass.train`) flies the same
 episodes of every cell; results.json, results.md and figures land in `--out`.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from jaxclass.evaluate import main as evaluate
+from jaxclass.cli.evaluate import main as evaluate
 
 
 def main(argv=None) -> int:

@@ -8,7 +8,7 @@ pass per member and step). This probe flies
 - `E2`: the mean of `attention`'s two seeds' actions (each clip(mean, -1, 1), as `NetworkPolicy` acts);
 - `E4`: the same over `attention`'s two seeds and `--more`'s (default round 4 + stage, both seeds);
 
-beside their members, every method on the same episodes of each cell (`jaxclass.evaluate.evaluate`; a stacked
+beside their members, every method on the same episodes of each cell (`jaxclass.cli.evaluate.evaluate`; a stacked
 policy's figures are the mean over its seeds, so `E2 - attention` is paired).
 
     python experiments/ensemble_probe.py --episodes 120 --seed 6829 --targets 20,40 --out DIR
@@ -29,7 +29,7 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 
-from jaxclass.evaluate import evaluate
+from jaxclass.cli.evaluate import evaluate
 from jaxclass.policies.by_name import command_line_env, resolve_policies
 
 MORE = "docs/results/round4/r4_140_s0,docs/results/round4/r4_140_s1"

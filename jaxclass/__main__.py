@@ -4,8 +4,8 @@
     evaluate  the paper's comparison on fixed episodes (python -m jaxclass.evaluate)
     render    a top-down video or frames of one episode (python -m jaxclass.render)
     demo      random and handcrafted policies on identical episodes (python -m jaxclass.demo)
-    policies  the shipped policies by role, with their held-out figures (jaxclass.zoo)
-    export    a policy to ONNX with its contract, for onnxruntime without JAX (jaxclass.export)
+    policies  the shipped policies by role, with their held-out figures (jaxclass.cli.policies)
+    export    a policy to ONNX with its contract, for onnxruntime without JAX (jaxclass.cli.export)
 
 `python -m jaxclass COMMAND --help` shows a command's flags.
 """
@@ -16,12 +16,12 @@ import importlib
 import sys
 
 COMMANDS = {
-    "train": ("jaxclass.train", "train a policy with PPO; with no flags the embedded default (a few minutes)"),
-    "evaluate": ("jaxclass.evaluate", "every policy on the same fixed episodes: tables, figures, results.json"),
-    "render": ("jaxclass.render", "a top-down animation (GIF or MP4) or frames of one episode"),
-    "demo": ("jaxclass.demo", "random and handcrafted policies on identical episodes, with statistics"),
-    "export": ("jaxclass.export", "a policy to ONNX (policy.onnx + contract.json) for a flight stack without JAX"),
-    "policies": ("jaxclass.zoo", "the shipped policies by role: which to use, what each achieves on held-out episodes"),
+    "train": ("jaxclass.cli.train", "train a policy with PPO; with no flags the embedded default (a few minutes)"),
+    "evaluate": ("jaxclass.cli.evaluate", "every policy on the same fixed episodes: tables, figures, results.json"),
+    "render": ("jaxclass.cli.render", "a top-down animation (GIF or MP4) or frames of one episode"),
+    "demo": ("jaxclass.cli.demo", "random and handcrafted policies on identical episodes, with statistics"),
+    "export": ("jaxclass.cli.export", "a policy to ONNX (policy.onnx + contract.json) for a flight stack without JAX"),
+    "policies": ("jaxclass.cli.policies", "the shipped policies by role: which to use, what each achieves on held-out episodes"),
 }
 
 

@@ -20,3 +20,8 @@ DRONE_ARENA = slice(11, 13)  # drone position (x, y) / (arena_size / 2) - 1, the
 DRONE_YAW = slice(13, 15)  # (cos, sin) of the drone's yaw: how the body frame lies in the arena
 NUM_ARENA_FEATURES = 15
 FEATURE_SETS = {"paper": NUM_FEATURES, "arena": NUM_ARENA_FEATURES}  # EnvParams.features -> obs_dim
+
+# a team of drones (jaxclass.sim.team writes them, the team network reads them): one teammate in a drone's
+# body frame, relative position / obs_pos_scale (2), relative velocity / obs_vel_scale (2), (cos, sin) of
+# the yaw difference (2)
+MATE_DIM = 6

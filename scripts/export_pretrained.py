@@ -23,7 +23,7 @@ from jaxclass import files, nets, pretrained  # noqa: E402
 from jaxclass.files import ArtifactError  # noqa: E402
 from jaxclass.policies import load_policy, save_policy  # noqa: E402
 from jaxclass.sim import EnvParams  # noqa: E402
-from jaxclass.train_config import TrainConfig  # noqa: E402
+from jaxclass.train.config import TrainConfig  # noqa: E402
 
 
 def metrics_text(run: Path) -> str:

@@ -125,7 +125,7 @@ def test_the_feature_set_leaves_the_episodes_alone_and_results_merge(tmp_path):
     under both sets, and results of the two merge (a paper and an arena policy side by side)."""
     import json
 
-    from jaxclass import evaluate
+    from jaxclass.cli import evaluate
 
     args = ["--policy", "handcrafted", "--targets", "3", "--episodes", "2", "--dynamics", "constant_velocity",
             "--time-s", "10"]

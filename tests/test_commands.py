@@ -30,7 +30,7 @@ def test_unknown_command_exits_2():
 
 
 def test_drone_names_are_the_env_values_and_mpc_stays_an_alias():
-    from jaxclass.command_line import drone_model
+    from jaxclass.cli.arguments import drone_model
     from jaxclass.sim.params import DRONE_MODELS
 
     assert [drone_model(d, "first_order") for d in DRONE_MODELS] == list(DRONE_MODELS)
@@ -38,7 +38,7 @@ def test_drone_names_are_the_env_values_and_mpc_stays_an_alias():
 
 
 def test_render_rejects_a_bad_out_name_before_rendering(tmp_path, capsys):
-    from jaxclass.render import main as render_main
+    from jaxclass.cli.render import main as render_main
 
     with pytest.raises(SystemExit) as e:
         render_main(["--out", str(tmp_path / "x.txt"), "--policy", "no-such-policy"])  # the name is checked first

@@ -11,9 +11,10 @@ import pytest
 
 from conftest import interrupt_after, reset_batch
 from jaxclass import nets, train
+from jaxclass.cli import train as train_cli
 from jaxclass.ppo import DistillConfig, Phase, PPOConfig, checkpoint
 from jaxclass.ppo.distill import make_distiller
-from jaxclass.rollout import run_episodes, run_network_episodes
+from jaxclass.evaluation.rollout import run_episodes, run_network_episodes
 from jaxclass.policies import network_policies
 from jaxclass.sim import EnvParams, reset, step_batch
 
@@ -235,7 +236,7 @@ def test_label_weight_is_checked_before_anything_compiles():
     with pytest.raises(ValueError, match="needs teacher_weight"):
         make_distiller(config, DistillConfig(teacher="search", steps=10, label_weight="search_gain"), env, reset,
                        step_batch, apply, net_init, env.obs_dim, *constant_teacher())
-    ap = train.make_parser()
+    ap = train_cli.make_parser()
     args = ap.parse_args(["--teacher", "search", "--distill-steps", "4096", "--label-weight", "search_gain"])
-    cfg = train.config_from_args(args, ap)
+    cfg = train_cli.config_from_args(args, ap)
     assert cfg.distill.label_weight == "search_gain" and type(cfg).from_dict(cfg.to_dict()) == cfg

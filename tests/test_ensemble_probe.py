@@ -5,7 +5,7 @@ import numpy as np
 
 from jaxclass import nets
 from jaxclass.policies.networks import NetworkPolicy
-from jaxclass.rollout import run_episodes
+from jaxclass.evaluation.rollout import run_episodes
 from jaxclass.sim import EnvParams, reset
 from experiments.ensemble_probe import MeanOfActions
 

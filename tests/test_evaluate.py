@@ -6,9 +6,9 @@ import jax
 import numpy as np
 import pytest
 
-from jaxclass import evaluate
+from jaxclass.cli import evaluate
 from jaxclass.policies import handcrafted, random_policy
-from jaxclass.rollout import run_episodes
+from jaxclass.evaluation.rollout import run_episodes
 from jaxclass.sim import EnvParams
 
 

@@ -16,7 +16,8 @@ import pytest
 ort = pytest.importorskip("onnxruntime")
 pytest.importorskip("jax2onnx")
 
-from jaxclass import export, pretrained  # noqa: E402
+from jaxclass import pretrained  # noqa: E402
+from jaxclass.cli import export  # noqa: E402
 from jaxclass.policies.by_name import resolve_policies  # noqa: E402
 from jaxclass.sim import EnvParams, reset, step  # noqa: E402
 

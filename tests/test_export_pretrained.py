@@ -12,7 +12,7 @@ import pytest
 from jaxclass import files, nets, pretrained
 from jaxclass.features import NUM_FEATURES
 from jaxclass.policies import save_policy
-from jaxclass.train_config import NetworkSettings, RunSettings, TrainConfig
+from jaxclass.train.config import NetworkSettings, RunSettings, TrainConfig
 from scripts import export_pretrained
 
 
@@ -56,9 +56,11 @@ def test_the_card_records_the_networks_own_config_and_loads(tmp_path, shipped_he
     per_update = TrainConfig().ppo.num_envs * TrainConfig().ppo.rollout_steps
     assert card["env_steps"] == 2 * per_update
     assert card["train_wall_s"] == pytest.approx(2 * per_update / 1000.0, abs=0.1)  # two updates at 1000 steps/s
-    name, params, _ = pretrained.load("x", shipped_here)
-    assert name == network
-    assert all(x.shape[0] == 2 for x in jax.tree_util.tree_leaves(params))  # the two seeds, stacked in order
+    from jaxclass.policies import load_shipped
+
+    shipped = load_shipped("x", shipped_here)
+    assert shipped.network == network
+    assert all(x.shape[0] == 2 for x in jax.tree_util.tree_leaves(shipped.params))  # the two seeds, stacked in order
 
 
 def test_a_warm_start_from_a_local_run_folder_is_blanked(tmp_path, shipped_here):

@@ -76,7 +76,7 @@ def test_crafted_pickle_is_refused_and_never_run(tmp_path):
     run.mkdir()
     marker = tmp_path / "pwned"
     (run / "policy.pkl").write_bytes(pickle.dumps(_RunsCode(marker)))
-    p = subprocess.run([sys.executable, "-m", "jaxclass.evaluate", "--policy", str(run), "--targets", "1",
+    p = subprocess.run([sys.executable, "-m", "jaxclass.cli.evaluate", "--policy", str(run), "--targets", "1",
                         "--episodes", "1", "--out", str(tmp_path / "eval")], capture_output=True, text=True, timeout=120)
     assert p.returncode == 2, p.stderr
     assert "is a pickle from an older jaxclass" in p.stderr and "convert_pickle.py" in p.stderr
@@ -89,7 +89,7 @@ def test_truncated_policy_and_checkpoint_exit_2(tmp_path):
     run.mkdir()
     save_policy(run / "policy.npz", "deepsets", NUM_FEATURES, _params())
     (run / "policy.npz").write_bytes((run / "policy.npz").read_bytes()[:200])
-    p = subprocess.run([sys.executable, "-m", "jaxclass.evaluate", "--policy", str(run), "--targets", "1",
+    p = subprocess.run([sys.executable, "-m", "jaxclass.cli.evaluate", "--policy", str(run), "--targets", "1",
                         "--episodes", "1"], capture_output=True, text=True, timeout=120)
     assert p.returncode == 2 and "truncated or corrupted" in p.stderr and "Traceback" not in p.stderr
     (run / "config.json").write_text("{}")

@@ -1,4 +1,4 @@
-"""jaxclass.host_heap: freed heap kept instead of trimmed and faulted back in (glibc), the opt-outs, the CLIs' call."""
+"""jaxclass.cli.host_heap: freed heap kept instead of trimmed and faulted back in (glibc), the opt-outs, the CLIs' call."""
 
 import subprocess
 import sys
@@ -6,8 +6,9 @@ import textwrap
 
 import pytest
 
-from jaxclass import evaluate, host_heap
-from jaxclass.train import cli
+from jaxclass.cli import evaluate
+from jaxclass.cli import host_heap
+from jaxclass.cli import train as cli
 
 GLIBC = host_heap._libc_mallopt() is not None
 needs_glibc = pytest.mark.skipif(not GLIBC or not sys.platform.startswith("linux"), reason="glibc's mallopt only")
@@ -18,7 +19,7 @@ needs_glibc = pytest.mark.skipif(not GLIBC or not sys.platform.startswith("linux
 # again; with the heap kept, the first round's pages are reused. Counted for the worker thread alone.
 CHURN = textwrap.dedent("""
     import ctypes, resource, sys, threading
-    from jaxclass import host_heap
+    from jaxclass.cli import host_heap
     print(host_heap.keep_heap() if sys.argv[1] == "keep" else "default")
     libc = ctypes.CDLL("libc.so.6")
     libc.malloc.restype, libc.malloc.argtypes = ctypes.c_void_p, (ctypes.c_size_t,)

@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 from jaxclass import train
+from jaxclass.cli import train as train_cli
 from jaxclass.ppo import Phase, PPOConfig
-from jaxclass.train.cli import saved_run_config
+from jaxclass.cli.train import saved_run_config
 
 # 3 distillation updates then 3 PPO updates, 2 updates per chunk: each stage ends on a chunk of 1
 EXACT = train.TrainConfig().with_flags(phases=(Phase(3 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256,
@@ -93,7 +94,7 @@ def test_saved_configs_without_the_setting_resume_whole():
 def test_bad_value_is_named():
     with pytest.raises(ValueError, match=r"PPOConfig.last_chunk must be one of \('exact', 'whole'\), got 'half'"):
         PPOConfig(last_chunk="half")
-    args = train.make_parser().parse_args(["--last-chunk", "whole"])
-    assert train.config_from_args(args, train.make_parser()).ppo.last_chunk == "whole"
+    args = train_cli.make_parser().parse_args(["--last-chunk", "whole"])
+    assert train_cli.config_from_args(args, train_cli.make_parser()).ppo.last_chunk == "whole"
     with pytest.raises(SystemExit):
-        train.config_from_args(train.make_parser().parse_args(["--last-chunk", "half"]), train.make_parser())
+        train_cli.config_from_args(train_cli.make_parser().parse_args(["--last-chunk", "half"]), train_cli.make_parser())

@@ -1,4 +1,4 @@
-"""jaxclass.launch's handling of a failed child in a local multi-process job: the cause is named in one line, the
+"""jaxclass.train.launch's handling of a failed child in a local multi-process job: the cause is named in one line, the
 others are ended, the status is the shell's. Fake children first (no JAX), then real processes."""
 import signal
 import subprocess
@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from jaxclass import launch
+from jaxclass.train import launch
 
 
 class FakeChild:

@@ -7,7 +7,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from jaxclass.multi_agent import TeamEnv
+from jaxclass.wrappers.multi_agent import TeamEnv
 from jaxclass.sim import EnvParams
 from jaxclass.sim.team import team_reset, team_step
 

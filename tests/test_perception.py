@@ -17,6 +17,7 @@ from jaxclass.perception.crop import PLATE, render_crops
 from jaxclass.perception.reading import reading_from_probs
 from jaxclass.sim import EnvParams, step
 from jaxclass.sim.randomize import IMAGES_PER_CLASS
+from jaxclass.cli import train as train_cli
 
 # camera level with the digit's centre, optical axis horizontal: the plate maps affinely onto the image
 LEVEL = EnvParams(max_targets=3, observation_model="cnn", num_classes=10, drone_altitude=0.9, camera_pitch=0.0,
@@ -215,7 +216,8 @@ def test_pose_library_from_the_cnn():
 def test_evaluate_and_render_with_the_cnn_in_the_loop(tmp_path, capsys):
     import json
 
-    from jaxclass import evaluate, render
+    from jaxclass.cli import evaluate
+    from jaxclass.cli import render
 
     out = tmp_path / "eval"
     assert evaluate.main(["--policy", "handcrafted", "--observation-model", "cnn", "--targets", "2", "--episodes", "2",
@@ -231,7 +233,8 @@ def test_evaluate_and_render_with_the_cnn_in_the_loop(tmp_path, capsys):
 
 @pytest.mark.parametrize("cli", ["evaluate", "render", "train"])
 def test_bad_observation_files_exit_2_with_one_line(cli, tmp_path, capsys):
-    from jaxclass import evaluate, render, train
+    from jaxclass.cli import evaluate
+    from jaxclass.cli import render
 
     broken = tmp_path / "broken.npz"
     broken.write_bytes(b"PK\x03\x04 not really")
@@ -241,7 +244,7 @@ def test_bad_observation_files_exit_2_with_one_line(cli, tmp_path, capsys):
     cases = [(["--env", "observation_model=cnn", "--env", f"cnn_weights={broken}"], "not a readable jaxclass file"),
              (["--env", f"pose_library={broken}"], "not a readable pose library"),
              (["--env", f"pose_library={lib}", "--env", "num_classes=3"], "has 2 classes, num_classes is 3")]
-    main = {"evaluate": evaluate.main, "render": render.main, "train": train.main}[cli]
+    main = {"evaluate": evaluate.main, "render": render.main, "train": train_cli.main}[cli]
     extra = {"evaluate": ["--policy", "random", "--targets", "1", "--out", str(tmp_path / "e")],
              "render": ["--policy", "random", "--out", str(tmp_path / "r.gif")],
              "train": ["--out", str(tmp_path / "t"), "--cpu-devices", "1"]}[cli]

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from conftest import make_state
-from jaxclass.demo import main as demo_main
+from jaxclass.cli.demo import main as demo_main
 from jaxclass.policies import fly_to_viewpoint, handcrafted, make_handcrafted, random_policy
-from jaxclass.rollout import run_episodes
+from jaxclass.evaluation.rollout import run_episodes
 from jaxclass.sim import EnvParams, observe, step
 
 P = EnvParams(max_targets=4, max_steps=120)

@@ -11,7 +11,7 @@ import pytest
 from jaxclass import nets
 from jaxclass.policies import random_policy
 from jaxclass.ppo import PPOConfig, make_trainer
-from jaxclass.rollout import run_episodes
+from jaxclass.evaluation.rollout import run_episodes
 from jaxclass.sim import EnvParams, reset, step_batch
 from jaxclass.features import NUM_FEATURES
 from conftest import OPTIMISED

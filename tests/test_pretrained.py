@@ -9,7 +9,7 @@ import pytest
 
 from jaxclass import nets, pretrained
 from jaxclass.policies.by_name import resolve_policies
-from jaxclass.rollout import run_episodes, run_team_episodes
+from jaxclass.evaluation.rollout import run_episodes, run_team_episodes
 from jaxclass.sim import EnvParams
 from jaxclass.features import NUM_FEATURES
 
@@ -39,11 +39,14 @@ def test_save_load_round_trip_in_the_run_folders_format(tmp_path):
     init, _ = nets.make("deepsets")
     params = jax.tree_util.tree_map(lambda x: np.stack([x, x + 1]), init(jax.random.PRNGKey(0), NUM_FEATURES))
     _deepsets_file(tmp_path, params, EnvParams(num_classes=3))
-    network, loaded, meta = pretrained.load("x", tmp_path)
-    assert network == "deepsets" and meta["note"] == "test"
-    jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
+    from jaxclass.policies import load_shipped
+    from jaxclass.policies.earlier_format import is_policy_file
+
+    shipped = load_shipped("x", tmp_path)
+    assert shipped.network == "deepsets" and pretrained.card("x", tmp_path)["note"] == "test"
+    jax.tree_util.tree_map(np.testing.assert_array_equal, shipped.params, params)
     assert not list(tmp_path.glob(".*tmp"))
-    assert pretrained.is_policy_file(tmp_path / "x.npz")
+    assert is_policy_file(tmp_path / "x.npz")
     same = load_policy(tmp_path / "x.npz")  # one format: the run folder's loader reads a shipped file
     assert same.network == "deepsets" and same.env.num_classes == 3
     jax.tree_util.tree_map(np.testing.assert_array_equal, same.params, params)
@@ -51,20 +54,23 @@ def test_save_load_round_trip_in_the_run_folders_format(tmp_path):
 
 def test_the_earlier_shipped_format_still_loads_and_is_checked(tmp_path):
     """One array per tree path (keystr) and the network only in the card, as shipped before."""
+    from jaxclass.policies import load_shipped
+    from jaxclass.policies.earlier_format import is_policy_file, load_earlier_format
+
     init, _ = nets.make("deepsets")
     params = jax.tree_util.tree_map(lambda x: x[None], init(jax.random.PRNGKey(0), NUM_FEATURES))
     flat = {jax.tree_util.keystr(p): np.asarray(x) for p, x in jax.tree_util.tree_flatten_with_path(params)[0]}
     np.savez_compressed(tmp_path / "x.npz", **flat)
     (tmp_path / "x.json").write_text(json.dumps({"network": "deepsets", "obs_dim": NUM_FEATURES}))
-    assert not pretrained.is_policy_file(tmp_path / "x.npz")
-    network, loaded, _ = pretrained.load("x", tmp_path)
-    assert network == "deepsets"
+    assert not is_policy_file(tmp_path / "x.npz")
+    network, loaded, _ = load_earlier_format("x", tmp_path)
+    assert network == "deepsets" and load_shipped("x", tmp_path).network == "deepsets"
     jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
     (tmp_path / "x.json").write_text(json.dumps({"network": "deepsets", "obs_dim": 7}))
     with pytest.raises(ValueError, match="has shape"):
-        pretrained.load("x", tmp_path)
+        load_shipped("x", tmp_path)
     with pytest.raises(FileNotFoundError, match="no shipped policy 'nosuch'"):
-        pretrained.load("nosuch", tmp_path)
+        load_shipped("nosuch", tmp_path)
 
 
 def test_load_refuses_parameters_of_another_network(tmp_path):
@@ -77,8 +83,10 @@ def test_load_refuses_parameters_of_another_network(tmp_path):
 
     lstm = jax.tree_util.tree_map(lambda x: x[None], nets.make("lstm").init(jax.random.PRNGKey(0), NUM_FEATURES))
     save_policy(tmp_path / "x.npz", "deepsets", NUM_FEATURES, lstm)  # deepsets named, lstm's parameters
+    from jaxclass.policies import load_shipped
+
     with pytest.raises(ArtifactError):
-        pretrained.load("x", tmp_path)
+        load_shipped("x", tmp_path)
 
 
 def test_every_shipped_policy_has_a_threshold():

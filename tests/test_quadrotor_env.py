@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from jaxclass.policies import make_handcrafted
-from jaxclass.rollout import run_episodes
+from jaxclass.evaluation.rollout import run_episodes
 from jaxclass.sim import EnvParams, step_batch
 from conftest import OPTIMISED, reset_batch
 

@@ -3,7 +3,7 @@
 import pytest
 from PIL import Image
 
-from jaxclass import render
+from jaxclass.cli import render
 
 
 def test_render_writes_gif_with_expected_frames(tmp_path, capsys):

@@ -143,23 +143,23 @@ def test_resumed_layout_is_the_recorded_one(capsys):
     for, and then says that the numerics will differ."""
     import jax
 
-    from jaxclass.train import cli
+    from jaxclass.cli import train as cli
 
     args = cli.make_parser().parse_args(["--resume", "r"])
-    cli._follow_recorded_layout(args, {"devices": 4, "processes": 2})
+    cli.follow_recorded_layout(args, {"devices": 4, "processes": 2})
     assert (args.cpu_devices, args.local_processes) == ("2", 2)
     args = cli.make_parser().parse_args(["--resume", "r", "--cpu-devices", "3"])
-    cli._follow_recorded_layout(args, {"devices": 1})
+    cli.follow_recorded_layout(args, {"devices": 1})
     assert (args.cpu_devices, args.local_processes) == ("3", None)
 
     same = {"devices": jax.device_count(), "processes": 1, "backend": jax.default_backend()}
     other = dict(same, devices=jax.device_count() + 1)
-    cli._check_resumed_layout(args, cli.make_parser(), same, None, given=False)  # silent
+    cli.check_resumed_layout(args, cli.make_parser(), same, None, given=False)  # silent
     assert capsys.readouterr().err == ""
     with pytest.raises(SystemExit) as exit_:
-        cli._check_resumed_layout(args, cli.make_parser(), other, None, given=False)
+        cli.check_resumed_layout(args, cli.make_parser(), other, None, given=False)
     assert exit_.value.code == 2 and "pass --cpu-devices N" in capsys.readouterr().err
-    cli._check_resumed_layout(args, cli.make_parser(), other, None, given=True)
+    cli.check_resumed_layout(args, cli.make_parser(), other, None, given=True)
     assert "numerics will differ" in capsys.readouterr().err
 
 
@@ -167,7 +167,8 @@ def test_full_disk_while_checkpointing_one_line_and_resumable(tmp_path, monkeypa
     """The second checkpoint hits a full disk: exit 74, one line naming the file, no temporary file, the first
     checkpoint and its metrics kept; --resume then finishes the run."""
     from jaxclass.ppo import checkpoint
-    from jaxclass.train import cli, loop
+    from jaxclass.cli import train as cli
+    from jaxclass.train import loop
 
     real, saves = checkpoint.save, []
 

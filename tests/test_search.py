@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from jaxclass import nets
-from jaxclass.evaluate import main as evaluate_main
+from jaxclass.cli.evaluate import main as evaluate_main
 from jaxclass.policies.search import Search
-from jaxclass.rollout import run_episodes
+from jaxclass.evaluation.rollout import run_episodes
 from jaxclass.sim import EnvParams, draw_noise, observe, reset, transition
 
 PARAMS = EnvParams(max_targets=4, min_targets=4)
@@ -247,7 +247,8 @@ def test_search_prior_builds_the_search_around_that_shipped_policy_and_refuses_o
 def test_expert_iteration_pieces_the_search_teacher_and_the_warm_start():
     """`--teacher search`: the search around the shipped attention policy's first seed; `--net
     init_from=attention` starts the attention network (for PPO and for DAgger) as that policy."""
-    from jaxclass.policies.networks import load_shipped, teacher_policy
+    from jaxclass.policies.networks import load_shipped
+    from jaxclass.train.teacher import teacher_policy
     from jaxclass.train import warm_started
 
     shipped = load_shipped("attention")
@@ -268,9 +269,9 @@ def test_the_search_teachers_settings_reach_it_and_bad_ones_name_the_field():
     """`--teacher search --teacher-setting samples=8`: the DAgger teacher is the search with those fields (a cheaper
     search labels more steps per second); a field that is not a setting, or settings for another teacher, fail
     with the flag and the field named, before anything compiles."""
-    from jaxclass.policies.networks import teacher_policy
+    from jaxclass.train.teacher import teacher_policy
     from jaxclass.ppo import DistillConfig
-    from jaxclass.train import config_from_args, make_parser
+    from jaxclass.cli.train import config_from_args, make_parser
 
     teacher = teacher_policy("search", ("samples=8", "horizon=12", "perturb_steps=6"))
     assert (teacher.samples, teacher.horizon, teacher.perturb_steps, teacher.noise) == (8, 12, 6, 0.3)
@@ -296,7 +297,7 @@ def test_the_teacher_prior_follows_the_student_only_for_the_search():
     """`--teacher-prior student`: the search's prior is the network being distilled; any other teacher, or an
     unknown value, fails naming the field before anything compiles."""
     from jaxclass.ppo import DistillConfig
-    from jaxclass.train import config_from_args, make_parser
+    from jaxclass.cli.train import config_from_args, make_parser
 
     ap = make_parser()
     args = ap.parse_args(["--teacher", "search", "--distill-steps", "4096", "--teacher-prior", "student"])

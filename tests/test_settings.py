@@ -1,5 +1,5 @@
 """Settings to and from dicts, `FIELD=VALUE` assignments and the training config that owns the
-environment and the network config (`jaxclass.settings`, `jaxclass.train_config`)."""
+environment and the network config (`jaxclass.settings`, `jaxclass.train.config`)."""
 
 import dataclasses
 import json
@@ -14,7 +14,7 @@ from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass.ppo import DistillConfig, Phase, PPOConfig
 from jaxclass.sim import EnvParams
 from jaxclass.sim.social_forces import SocialForceParams
-from jaxclass.train_config import (FLAT_NAMES, PRESETS, NetworkSettings, RunSettings, TrainConfig, assign_env, assign_net,
+from jaxclass.train.config import (FLAT_NAMES, PRESETS, NetworkSettings, RunSettings, TrainConfig, assign_env, assign_net,
                                    merge, nest)
 
 
@@ -206,7 +206,7 @@ def test_files_of_todays_format_still_load():
                                          env=dict(raw["env"], features="paper"),
                                          network_config=dict(raw["network_config"], mlp_layers=0, mlp_width=256))
     assert TrainConfig.from_dict(tree) == config
-    from jaxclass.train.cli import saved_run_config
+    from jaxclass.cli.train import saved_run_config
     assert saved_run_config(raw).ppo.last_chunk == "whole"  # the run itself resumes as it was trained
     trained = load_policy(data / "policy_2026-12-17.npz")
     assert trained.network == "deepsets" and trained.env.fusion_info_power == 4.0

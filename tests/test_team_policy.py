@@ -14,13 +14,14 @@ from jaxclass.nets.attention_team_policy import MATE_DIM as NET_MATE_DIM
 from jaxclass.policies import handcrafted
 from jaxclass.policies.by_name import resolve_policies
 from jaxclass.policies.networks import TeamNetworkPolicy
-from jaxclass.rollout import assigned_views, run_episodes, run_team_episodes
+from jaxclass.evaluation.rollout import assigned_views, run_episodes, run_team_episodes
 from jaxclass.sim import EnvParams
 from jaxclass.sim import observe as _observe
 from jaxclass.sim.team import MATE_DIM, learner_step, team_reset
 from jaxclass.sim.team import drone_view as _drone_view
 from jaxclass.sim.team import learner_reset as _learner_reset
 from jaxclass.train import warm_started
+from jaxclass.cli import train as train_cli
 
 TEAM = EnvParams(num_drones=2, min_targets=6, max_targets=6)
 # compiled once: run eagerly, each of these dispatches op by op (a minute of the file's time)
@@ -136,7 +137,7 @@ def test_nearest_assignment_splits_the_targets():
 def test_team_assignment_and_the_drones_flag(tmp_path):
     """Sequential methods get the nearest-drone split, set policies and team policies every target;
     `--drones 0` is refused (the team rollout itself runs in test_train_a_team_then_evaluate_it)."""
-    from jaxclass.evaluate import main, team_assignment
+    from jaxclass.cli.evaluate import main, team_assignment
     from jaxclass.policies import random_policy
     assert team_assignment(handcrafted) == "nearest" and team_assignment(random_policy) == "none"
     assert team_assignment(handcrafted, "none") == "none"
@@ -154,9 +155,9 @@ def test_train_a_team_then_evaluate_it(tmp_path, capsys):
     """`python -m jaxclass.train --network attention_team --env num_drones=2`: trains from the
     shipped attention policy, writes a policy that `evaluate` flies as a team; the wrong pairings
     are refused with the fix named."""
-    from jaxclass import evaluate, train
+    from jaxclass.cli import evaluate
     run = tmp_path / "team"
-    assert train.main(TINY + ["--network", "attention_team", "--env", "num_drones=2", "--net", "init_from=attention",
+    assert train_cli.main(TINY + ["--network", "attention_team", "--env", "num_drones=2", "--net", "init_from=attention",
                               "--teacher", "", "--distill-steps", "0", "--out", str(run)]) == 0
     [named] = resolve_policies(str(run))
     assert isinstance(named.policies[0], TeamNetworkPolicy) and named.env.num_drones == 2
@@ -170,14 +171,14 @@ def test_train_a_team_then_evaluate_it(tmp_path, capsys):
     capsys.readouterr()
     for args in (["--env", "num_drones=2"], ["--network", "attention_team"]):
         with pytest.raises(SystemExit):
-            train.main(TINY + args + ["--out", str(tmp_path / "bad")])
+            train_cli.main(TINY + args + ["--out", str(tmp_path / "bad")])
         assert "attention_team" in capsys.readouterr().err
 
 
 @pytest.mark.slow
 def test_render_a_team(tmp_path):
     """`render --drones 2` writes a GIF; a team's state is drawn with both drones' fields of view."""
-    from jaxclass import render
+    from jaxclass.cli import render
     out = tmp_path / "team.gif"
     assert render.main(["--policy", "handcrafted", "--drones", "2", "--targets", "3", "--max-steps", "3",
                         "--out", str(out)]) == 0
@@ -185,7 +186,7 @@ def test_render_a_team(tmp_path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from jaxclass.top_down import draw_top_down
+    from jaxclass.viz.top_down import draw_top_down
     _, s = team_reset(jax.random.PRNGKey(0), TEAM)
     fig, ax = plt.subplots()
     draw_top_down(ax, s, TEAM)

@@ -1,4 +1,4 @@
-"""The one top-down drawing (`jaxclass.top_down`): occluded targets hollow, wrong labels crossed,
+"""The one top-down drawing (`jaxclass.viz.top_down`): occluded targets hollow, wrong labels crossed,
 classified ones ringed; the Gymnasium frame and the CLI animation draw the same scene."""
 
 import matplotlib
@@ -10,7 +10,7 @@ from matplotlib.patches import Circle  # noqa: E402
 
 from conftest import make_state  # noqa: E402
 from jaxclass.sim import EnvParams  # noqa: E402
-from jaxclass.top_down import draw_top_down, visible_targets  # noqa: E402
+from jaxclass.viz.top_down import draw_top_down, visible_targets  # noqa: E402
 from jaxclass.wrappers.render import render_frame  # noqa: E402
 
 P = EnvParams(max_targets=4)

@@ -11,6 +11,7 @@ import pytest
 
 from conftest import interrupt_after
 from jaxclass import train
+from jaxclass.cli import train as train_cli
 from jaxclass.ppo import Phase, checkpoint
 
 TINY = train.TrainConfig().with_flags(phases=(Phase(4 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256,
@@ -50,7 +51,7 @@ def test_run_folder_and_exact_resume(tmp_path):
 def _closing_table_of(run, monkeypatch=None):
     """The closing table of a finished run (at 2 targets, 2 episodes, to stay small): every method
     at the count, shares of 4 targets, the same table in summary.json."""
-    from jaxclass import closing_table
+    from jaxclass.evaluation import closing_table
 
     counts, closing_table.COUNTS = closing_table.COUNTS, (2,)
     try:
@@ -76,7 +77,7 @@ def test_closing_episodes_flag():
 def test_resume_keeps_the_closing_table_choice(tmp_path, monkeypatch):
     """`--closing-episodes 0` at the start holds on `--resume` (which once fell back to auto: 16 episodes per
     count for a long run); given again it wins; a folder without the record resumes on auto."""
-    from jaxclass.train import cli
+    from jaxclass.cli import train as cli
 
     long_run = TINY.with_flags(phases=(Phase(2_000_000, 1, 2),))
     tables = []
@@ -84,7 +85,7 @@ def test_resume_keeps_the_closing_table_choice(tmp_path, monkeypatch):
     monkeypatch.setattr(cli, "run", lambda *a, **k: {"stopped": False})
     monkeypatch.setattr(cli, "closing", lambda config, out, episodes: tables.append(episodes))
     monkeypatch.setattr(cli, "config_from_args", lambda *a, **k: long_run)
-    monkeypatch.setattr(cli, "_resumed_config", lambda folder, ap: (long_run, {}))
+    monkeypatch.setattr(cli, "resumed_config", lambda folder, ap: (long_run, {}))
     out = tmp_path / "run"
     assert cli.main(["--closing-episodes", "0", "--out", str(out)]) == 0
     assert json.loads((out / train.report.CLOSING_CHOICE).read_text()) == {"episodes": 0} and tables == []
@@ -137,13 +138,13 @@ def test_cli_errors_exit_2(args, needle):
 def test_cli_config_file_and_flags(tmp_path):
     cfg = tmp_path / "c.json"
     cfg.write_text(json.dumps({"num_envs": 8, "num_epochs": 3}))
-    ap = train.make_parser()
+    ap = train_cli.make_parser()
     args = ap.parse_args(["--config", str(cfg), "--num-epochs", "2", "--phases", "1e5:1:4"])
-    c = train.config_from_args(args, ap)
+    c = train_cli.config_from_args(args, ap)
     assert c.ppo.num_envs == 8 and c.ppo.num_epochs == 2 and c.ppo.phases == (Phase(100000, 1, 4),)
     cfg.write_text(json.dumps({"num_envz": 8}))
     with pytest.raises(SystemExit) as e:
-        train.config_from_args(ap.parse_args(["--config", str(cfg)]), ap)
+        train_cli.config_from_args(ap.parse_args(["--config", str(cfg)]), ap)
     assert e.value.code == 2
 
 

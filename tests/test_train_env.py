@@ -8,7 +8,10 @@ import jax
 import numpy as np
 import pytest
 
-from jaxclass import evaluate, files, nets, render, train
+from jaxclass import files, nets, train
+from jaxclass.cli import train as train_cli
+from jaxclass.cli import evaluate
+from jaxclass.cli import render
 from jaxclass.policies import load_policy
 from jaxclass.sim import EnvParams
 from scripts.build_pose_library import build_library
@@ -20,7 +23,7 @@ TINY = ["--distill-steps", "0", "--phases", "1024:1:2", "--num-envs", "16", "--r
 @pytest.mark.slow
 def test_social_forces_and_a_network_config_from_train_to_evaluate_and_render(tmp_path, capsys):
     run = tmp_path / "run"
-    assert train.main(TINY + ["--network", "attention", "--env", "dynamics=social_forces", "--env", "social.v0=3.0",
+    assert train_cli.main(TINY + ["--network", "attention", "--env", "dynamics=social_forces", "--env", "social.v0=3.0",
                               "--net", "num_heads=2", "--net", "head_dim=8", "--out", str(run)]) == 0
     assert "environment: dynamics='social_forces'" in capsys.readouterr().out
     saved = json.loads((run / "config.json").read_text())
@@ -57,9 +60,9 @@ def test_pose_library_run_trains_and_evaluates_with_its_library(tmp_path, capsys
     np.savez(lib, **build_library(EnvParams(), np.linspace(1.0, 15.0, 8), np.radians(np.linspace(-60, 60, 7)),
                                   np.radians(np.linspace(-180, 180, 9))))
     run = tmp_path / "run"
-    assert train.main(TINY + ["--network", "deepsets", "--env", f"pose_library={lib}", "--out", str(run),
+    assert train_cli.main(TINY + ["--network", "deepsets", "--env", f"pose_library={lib}", "--out", str(run),
                               "--stop-after", "2"]) == 0
-    assert train.main(["--resume", str(run)]) == 0  # resume rebuilds the same environment from config.json
+    assert train_cli.main(["--resume", str(run)]) == 0  # resume rebuilds the same environment from config.json
     rows = [json.loads(x) for x in (run / "metrics.jsonl").read_text().splitlines()]
     assert [r["update"] for r in rows] == [1, 2]
     assert load_policy(run / "policy.npz").env.pose_library == str(lib)
@@ -78,7 +81,7 @@ def test_pose_library_run_trains_and_evaluates_with_its_library(tmp_path, capsys
 ])
 def test_bad_env_and_net_flags_exit_2(args, needle, capsys):
     with pytest.raises(SystemExit) as e:
-        train.main(TINY + args)
+        train_cli.main(TINY + args)
     assert e.value.code == 2
     assert needle in capsys.readouterr().err
 
@@ -86,17 +89,17 @@ def test_bad_env_and_net_flags_exit_2(args, needle, capsys):
 def test_config_file_with_env_and_a_network_change(tmp_path):
     cfg = tmp_path / "c.json"
     cfg.write_text(json.dumps({"network": "deepsets", "env": {"arena_size": 40.0}}))
-    ap = train.make_parser()
-    c = train.config_from_args(ap.parse_args(["--config", str(cfg), "--env", "num_classes=3"]), ap)
+    ap = train_cli.make_parser()
+    c = train_cli.config_from_args(ap.parse_args(["--config", str(cfg), "--env", "num_classes=3"]), ap)
     assert c.network.config == nets.DeepSetsConfig()  # the preset's attention config was dropped
     assert c.env.arena_size == 40.0 and c.env.num_classes == 3
-    c2 = train.config_from_args(ap.parse_args(["--config", str(cfg), "--network", "lstm"]), ap)
+    c2 = train_cli.config_from_args(ap.parse_args(["--config", str(cfg), "--network", "lstm"]), ap)
     assert c2.network.config == nets.LSTMConfig()
     # a file of the settings tree (a config.json as runs write it now): preset < file < flags < --net
     tree = tmp_path / "tree.json"
     tree.write_text(json.dumps({"ppo": {"gamma": 0.9, "num_envs": 32}, "network": {"config": {"num_heads": 2}},
                                 "run": {"seed": 8}}))
-    c3 = train.config_from_args(ap.parse_args(["--config", str(tree), "--num-envs", "16", "--net", "head_dim=8"]), ap)
+    c3 = train_cli.config_from_args(ap.parse_args(["--config", str(tree), "--num-envs", "16", "--net", "head_dim=8"]), ap)
     assert (c3.ppo.gamma, c3.ppo.num_envs, c3.run.seed) == (0.9, 16, 8)
     assert c3.network.config == nets.AttentionConfig(num_heads=2, head_dim=8)
     assert c3.distill == train.PRESETS["default"].distill  # what the file leaves out: the preset's

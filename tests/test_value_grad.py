@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from jaxclass import nets, train
+from jaxclass.cli import train as train_cli
 from jaxclass.ppo import DistillConfig, Phase, PPOConfig
 from jaxclass.ppo.distill import distill_loss, make_distiller, value_head_only
 from jaxclass.sim import EnvParams, reset, step_batch
@@ -77,8 +78,8 @@ def test_bad_values_name_the_field_and_the_flag_sets_it():
         DistillConfig(value_grad="trunk")
     with pytest.raises(ValueError, match=r"params\['heads'\]\['value'\]"):
         value_head_only({"w": jnp.zeros(2)})
-    ap = train.make_parser()
-    cfg = train.config_from_args(ap.parse_args(["--teacher", "handcrafted", "--distill-steps", "4096",
+    ap = train_cli.make_parser()
+    cfg = train_cli.config_from_args(ap.parse_args(["--teacher", "handcrafted", "--distill-steps", "4096",
                                                 "--value-grad", "head"]), ap)
     assert cfg.distill.value_grad == "head" and train.TrainConfig().distill.value_grad == "all"
     assert type(cfg).from_dict(json.loads(json.dumps(cfg.to_dict()))) == cfg

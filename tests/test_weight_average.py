@@ -11,6 +11,7 @@ import pytest
 
 from conftest import interrupt_after
 from jaxclass import nets, train
+from jaxclass.cli import train as train_cli
 from jaxclass.policies import load_policy
 from jaxclass.ppo import DistillConfig, Phase, PPOConfig, checkpoint
 from jaxclass.ppo.distill import AveragedDistillState, DistillState, distilled_params, make_distiller, polyak
@@ -86,9 +87,9 @@ def test_bad_decay_names_the_field(bad):
 
 
 def test_the_flag_sets_it_and_the_settings_round_trip():
-    ap = train.make_parser()
+    ap = train_cli.make_parser()
     args = ap.parse_args(["--teacher", "handcrafted", "--distill-steps", "4096", "--weight-average", "0.95"])
-    cfg = train.config_from_args(args, ap)
+    cfg = train_cli.config_from_args(args, ap)
     assert cfg.distill.weight_average == 0.95
     assert type(cfg).from_dict(json.loads(json.dumps(cfg.to_dict()))) == cfg
     assert train.TrainConfig().distill.weight_average == 0.0  # off by default: the recorded runs unchanged

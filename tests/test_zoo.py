@@ -48,9 +48,9 @@ def test_retired_names_on_the_command_lines_and_in_recorded_runs(capsys):
     import dataclasses
 
     from jaxclass import train
-    from jaxclass.train.cli import saved_run_config
+    from jaxclass.cli.train import saved_run_config
 
-    p = subprocess.run([sys.executable, "-m", "jaxclass.evaluate", "--policy", "attention_exit"], capture_output=True,
+    p = subprocess.run([sys.executable, "-m", "jaxclass.cli.evaluate", "--policy", "attention_exit"], capture_output=True,
                        text=True, timeout=120)
     assert p.returncode == 2 and len(p.stderr.strip().splitlines()) == 1 and "use 'attention'" in p.stderr
     config = train.TrainConfig().with_flags(network="attention")

@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
-from jaxclass.train_config import TrainConfig  # noqa: E402
+from jaxclass.train.config import TrainConfig  # noqa: E402
 
 
 def smooth(y, k=15):

@@ -101,7 +101,8 @@ def front_table(sources: dict, errors: bool = False) -> str:
 def zoo_table(sources: dict, root: Path = ROOT, short: bool = False) -> str:
     """The zoo (`python -m jaxclass policies`); `short`: the front page's four columns."""
     sys.path.insert(0, str(root))
-    from jaxclass import zoo, pretrained
+    from jaxclass import pretrained
+    from jaxclass.cli import policies as zoo
 
     rows = pretrained.zoo()
     for r in rows:  # the figures as the JSON says, whatever the installed cards hold
@@ -110,10 +111,10 @@ def zoo_table(sources: dict, root: Path = ROOT, short: bool = False) -> str:
 
 
 def closing_block(sources: dict, root: Path = ROOT) -> str:
-    """The main job's closing table as it printed it (`jaxclass.closing_table.format_table`), from
+    """The main job's closing table as it printed it (`jaxclass.evaluation.closing_table.format_table`), from
     docs/results/zoo/main_job.json (the run's summary.json, with the command, machine and time)."""
     sys.path.insert(0, str(root))
-    from jaxclass.closing_table import format_table
+    from jaxclass.evaluation.closing_table import format_table
     from jaxclass.sim import EnvParams
 
     if "main_job" not in sources:

@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 
 from jaxclass.policies.by_name import resolve_policies
-from jaxclass.render import team_episode_states
+from jaxclass.cli.render import team_episode_states
 from jaxclass.sim import EnvParams
-from jaxclass.top_down import DRONE_COLOURS
+from jaxclass.viz.top_down import DRONE_COLOURS
 
 
 def main(argv=None) -> int:

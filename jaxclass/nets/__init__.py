@@ -10,8 +10,9 @@ from jaxclass.nets.deepsets_policy import DeepSetsConfig
 from jaxclass.nets.lstm_policy import LSTMConfig
 from jaxclass.nets.mlp_policy import MLPConfig
 from jaxclass.nets.network import Network
-from jaxclass.nets.registry import NETWORKS, check_network, config_from_dict, default_config, make
+from jaxclass.nets.registry import NETWORKS, TEAM_NETWORKS, check_network, config_from_dict, default_config, make, takes_team
 from jaxclass.nets.single_target_policy import SingleTargetConfig
 
 __all__ = ["AttentionConfig", "AttentionTeamConfig", "DeepSetsConfig", "LSTMConfig", "MLPConfig", "NETWORKS", "Network",
-           "SingleTargetConfig", "check_network", "config_from_dict", "default_config", "make"]
+           "SingleTargetConfig", "TEAM_NETWORKS", "check_network", "config_from_dict", "default_config", "make",
+           "takes_team"]

@@ -23,6 +23,7 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
+from jaxclass.features import MATE_DIM
 from jaxclass.nets.attention import multi_head_attention
 from jaxclass.nets.attention_policy import init_pma, pma
 from jaxclass.nets.config_checks import check_dims, check_warm_start
@@ -32,7 +33,6 @@ from jaxclass.nets.set_encoder import init_sab, sab
 from jaxclass.nets.network import Network
 from jaxclass.validate import check_choice
 
-MATE_DIM = 6  # jaxclass.sim.team.MATE_DIM: relative position (2), velocity (2), heading (cos, sin)
 CRITICS = ("mean", "pooled")
 
 

@@ -21,6 +21,15 @@ NETWORKS = {
 }
 
 
+# networks that read the team observation (`jaxclass.sim.team.learner_observation`) and act for every drone
+TEAM_NETWORKS = ("attention_team",)
+
+
+def takes_team(name: str) -> bool:
+    """Whether network `name` takes a team's observation (what it declares it reads) rather than one drone's."""
+    return name in TEAM_NETWORKS
+
+
 def check_network(name) -> None:
     """`name` (the `TrainConfig.network.name` setting, `--network`) names a network here."""
     if not isinstance(name, str) or name not in NETWORKS:

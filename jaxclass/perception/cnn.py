@@ -75,7 +75,7 @@ def _pool(x):
 
 def pool_by_reshape(x):
     """2x2 max-pooling (stride 2) of NHWC `x` as a reshape and a max: the same values as `_pool`
-    (sides are even), in the ops ONNX exporters translate (`jaxclass.export`'s detector; jax2onnx
+    (sides are even), in the ops ONNX exporters translate (`jaxclass.cli.export`'s detector; jax2onnx
     0.17 writes `_pool`'s reduce_window as a MaxPool onnxruntime refuses)."""
     n, h, w, c = x.shape
     return jnp.max(x.reshape(n, h // 2, 2, w // 2, 2, c), axis=(2, 4))

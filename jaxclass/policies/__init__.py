@@ -7,9 +7,9 @@ lines' names."""
 
 from jaxclass.policies.handcrafted import fly_to_viewpoint, handcrafted, make_handcrafted, random_policy
 from jaxclass.policies.planner import Planner, planner
-from jaxclass.policies.networks import load_policy, network_policies, save_policy, teacher_policy
+from jaxclass.policies.networks import load_policy, load_shipped, network_policies, save_policy, shipped_network_policy
 from jaxclass.policies.sequential import Sequential, as_stateful, nearest_todo, network_on_target
 
 __all__ = ["Planner", "Sequential", "as_stateful", "fly_to_viewpoint", "handcrafted", "make_handcrafted", "nearest_todo",
            "load_policy", "network_on_target", "network_policies", "planner", "random_policy", "save_policy",
-           "teacher_policy"]
+           "load_shipped", "shipped_network_policy"]

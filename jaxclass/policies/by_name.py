@@ -1,7 +1,7 @@
 """Policies by name, as the command lines take them (`--policy random,attention,runs/my-run`): a
 built-in rule, a shipped network (`jaxclass.pretrained`), the shipped single-target network
 without its sequential memory, or a run folder of `python -m jaxclass.train` (its policy.npz).
-Shared by `jaxclass.evaluate` and `jaxclass.render`."""
+Shared by `jaxclass.cli.evaluate` and `jaxclass.cli.render`."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from pathlib import Path
 from jaxclass import pretrained, settings
 from jaxclass.files import POLICY_FILE, ArtifactError
 from jaxclass.policies.handcrafted import handcrafted, random_policy
-from jaxclass.policies.networks import load_policy, load_shipped, teacher_policy
+from jaxclass.policies.networks import load_policy, load_shipped, shipped_network_policy
 from jaxclass.policies.planner import planner
 from jaxclass.perception.reading import with_observation_model
 from jaxclass.sim import EnvParams
@@ -93,7 +93,7 @@ def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str 
             out.append(NamedPolicy(name, [BUILTIN[name]]))
             continue
         if name == NEAREST:
-            out.append(NamedPolicy(name, [teacher_policy("single_target")]))
+            out.append(NamedPolicy(name, [shipped_network_policy("single_target")]))
             continue
         if name in pretrained.available() or name in pretrained.RETIRED:
             trained = _shipped(name)

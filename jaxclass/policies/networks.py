@@ -1,5 +1,5 @@
-"""Trained networks as policies: one per training seed, a teacher by name for distillation, and
-the data-only policy file of a run folder (`policy.npz`)."""
+"""Trained networks as policies: one per training seed, a shipped one by name, and the one loader of
+the data-only policy file (a run folder's `policy.npz`, a shipped `<name>.npz`)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import numpy as np
 from jaxclass import files, nets, pretrained
 from jaxclass.settings import to_dict
 from jaxclass.sim import EnvParams
-from jaxclass.policies.handcrafted import handcrafted
+from jaxclass.policies.earlier_format import is_policy_file, load_earlier_format
 from jaxclass.policies.sequential import Sequential, mean_action, network_on_target
 
 
@@ -40,7 +40,7 @@ def network_policies(network: str, stacked_params, network_config=None) -> list:
     per_seed = [jax.tree_util.tree_map(lambda x, i=i: jnp.asarray(x[i]), stacked_params) for i in range(seeds)]
     if network == "single_target":
         return [Sequential(network_on_target(apply, p), "single_target") for p in per_seed]
-    if network == "attention_team":
+    if nets.takes_team(network):
         return [TeamNetworkPolicy(apply, p) for p in per_seed]
     return [NetworkPolicy(network, network_config, apply, p) for p in per_seed]
 
@@ -49,7 +49,7 @@ def network_policies(network: str, stacked_params, network_config=None) -> list:
 class TeamNetworkPolicy:
     """A team network as a team policy (`team = True`): `(key, obs, state, params) -> actions (K, 3)`
     from the mean of its Gaussian, with the learner's observation of the whole team
-    (`jaxclass.sim.team.learner_observation`); `jaxclass.rollout.run_team_episodes` flies it.
+    (`jaxclass.sim.team.learner_observation`); `jaxclass.evaluation.rollout.run_team_episodes` flies it.
     Hashed by identity (a static jit argument)."""
 
     apply: object
@@ -65,8 +65,8 @@ class TeamNetworkPolicy:
 class NetworkPolicy:
     """A set network (attention, DeepSets, LSTM) as a policy: `(key, obs, state, params) -> action`,
     the mean of its Gaussian, with the network it is (name and config) beside its parameters.
-    Hashed by identity (a static jit argument: `jaxclass.evaluate` compiles each training seed with
-    its parameters as constants, so its tables reproduce exactly; `jaxclass.rollout.
+    Hashed by identity (a static jit argument: `jaxclass.cli.evaluate` compiles each training seed with
+    its parameters as constants, so its tables reproduce exactly; `jaxclass.evaluation.rollout.
     run_network_episodes` traces them instead, one compilation for many, equal up to float
     rounding)."""
 
@@ -79,11 +79,9 @@ class NetworkPolicy:
         return mean_action(self.apply, self.params, obs.features, obs.mask)
 
 
-def teacher_policy(name: str, search_settings: tuple = ()):
-    """The policy a network is distilled from (`DistillConfig.teacher`, `--teacher`): "handcrafted", "search"
-    (around the shipped attention policy's first seed, with `search_settings`: FIELD=VALUE texts,
-    `DistillConfig.teacher_settings`), or a shipped policy (`jaxclass.pretrained`; its first training seed)
-    acting on the observation alone.
+def shipped_network_policy(name: str, what: str = "shipped policy", others: str = ""):
+    """Shipped policy `name`'s first training seed as a `NetworkPolicy` acting on the observation alone
+    (evaluate's `nearest`, and a distillation teacher: `jaxclass.train.teacher`).
 
     A shipped single-target network teaches *without* the sequential extension's memory: it works
     on the nearest unclassified target it sees. DAgger labels the student's own states, and a
@@ -91,20 +89,9 @@ def teacher_policy(name: str, search_settings: tuple = ()):
     cannot read from its observation (measured: distillation from the sequential teacher diverged,
     bc loss 0.15 -> 1.5 once the student flew; docs/training.md). Memoryless, it is also the better
     policy (99.2 / 87.4 / 52.0% classified at 5 / 10 / 20 targets against 97.6 / 81.4 / 48.5%)."""
-    if search_settings and name != "search":
-        raise ValueError(f"teacher settings ({', '.join(search_settings)}) are the 'search' teacher's; "
-                         f"the teacher is {name!r}")
-    if name == "handcrafted":
-        return handcrafted
-    if name == "search":  # expert iteration: the search around the shipped attention policy (its first seed)
-        from jaxclass.policies.search import TEACHER_PERTURB_SHAPE, around_shipped, with_settings
-
-        teacher = around_shipped(perturb_shape=TEACHER_PERTURB_SHAPE)[0]  # recorded runs keep their teacher
-        return with_settings(teacher, search_settings, "--teacher-setting")
-    pretrained.check_not_retired(name, "DistillConfig.teacher")
+    pretrained.check_not_retired(name, what)
     if name not in pretrained.available():
-        raise ValueError(f"DistillConfig.teacher must be 'handcrafted', 'search' or a shipped policy "
-                         f"({', '.join(pretrained.available())}), got {name!r}")
+        raise ValueError(f"{what} must be {others}a shipped policy ({', '.join(pretrained.available())}), got {name!r}")
     trained = load_shipped(name)
     _, apply = nets.make(trained.network, trained.network_config)
     return NetworkPolicy(trained.network, trained.network_config, apply,
@@ -147,30 +134,31 @@ def load_policy(path) -> TrainedPolicy:
     return TrainedPolicy(network, network_config, jax.tree_util.tree_map(jnp.asarray, params), env)
 
 
-def load_shipped(name: str) -> TrainedPolicy:
-    """A shipped policy (`jaxclass.pretrained`) as a `TrainedPolicy`: network config and
-    environment from its policy file's header (files of the earlier shipped format: from the
-    training config on its card, defaults where it records none)."""
-    path = pretrained.policy_path(name)
-    if pretrained.is_policy_file(path):
+def load_shipped(name: str, directory=None) -> TrainedPolicy:
+    """A shipped policy (`jaxclass.pretrained`, or `directory` laid out like it) as a `TrainedPolicy`:
+    network config and environment from its policy file's header (files of the earlier shipped
+    format: `jaxclass.policies.earlier_format`)."""
+    directory = pretrained.HERE if directory is None else directory
+    path = pretrained.policy_path(name, directory)
+    if is_policy_file(path):
         trained = load_policy(path)
     else:
-        network, params, meta = pretrained.load(name)
+        network, params, meta = load_earlier_format(name, directory)
         config = meta.get("config", {}) if isinstance(meta.get("config"), dict) else {}
         network_config, env = rebuild({"network": network, "network_config": config.get("network_config"),
                                        "env": config.get("env")}, f"shipped policy {name!r}")
         trained = TrainedPolicy(network, network_config, params, env)
     env = None if trained.env is None else trained.env.replace(randomize_beliefs=False)
-    return TrainedPolicy(trained.network, trained.network_config, trained.params, operating_env(name, env))
+    return TrainedPolicy(trained.network, trained.network_config, trained.params, operating_env(name, env, directory))
 
 
-def operating_env(name: str, env: EnvParams | None) -> EnvParams | None:
+def operating_env(name: str, env: EnvParams | None, directory=None) -> EnvParams | None:
     """The environment shipped policy `name` is run with: the one it trained on, with its card's
     `operating_point` (environment fields chosen on held-out episodes after training, e.g. the
     mean pool's `fusion_info_power`, docs/perception.md) set on top; `--env` still overrides it.
     A field the environment does not have, or a value out of its range, is an ArtifactError
     naming the card."""
-    point = pretrained.card(name).get("operating_point")
+    point = pretrained.card(name, pretrained.HERE if directory is None else directory).get("operating_point")
     if not point or env is None:
         return env
     if not isinstance(point, dict) or set(point) - {f.name for f in dataclasses.fields(EnvParams)}:

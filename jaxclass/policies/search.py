@@ -48,7 +48,8 @@ import dataclasses
 import jax
 import jax.numpy as jnp
 
-from jaxclass import nets
+from jaxclass import nets, settings
+from jaxclass.policies.networks import load_shipped
 from jaxclass.sim import draw_noise, observe, transition
 from jaxclass.validate import check_float, check_int
 
@@ -205,7 +206,6 @@ def around(trained, **settings) -> list[Search]:
 
 def around_shipped(name: str = PRIOR, **settings) -> list[Search]:
     """One `Search` per training seed of the shipped policy `name`, with `settings`."""
-    from jaxclass.policies.networks import load_shipped
 
     return around(load_shipped(name), **settings)
 
@@ -217,7 +217,6 @@ SETTINGS = tuple(f.name for f in dataclasses.fields(Search) if f.name not in ("a
 def with_settings(search: Search, texts, flag: str) -> Search:
     """`search` with `FIELD=VALUE` texts applied in order (`--search`, `--teacher-setting`); a
     ValueError names `flag`, the field and the settable ones (the prior's network is not one)."""
-    from jaxclass import settings
 
     for text in texts:
         field = settings.parse_assignment(text, flag)[0][0]

@@ -8,7 +8,7 @@ would steal the drone; `Sequential` keeps that index as its carry.
 
 A policy with memory is an object with `stateful = True`,
     `init(obs, state, params) -> carry` and `__call__(key, obs, state, params, carry) -> (action, carry)`;
-`jaxclass.rollout.run_episodes`, `evaluate` and `render` accept it beside the plain
+`jaxclass.evaluation.rollout.run_episodes`, `evaluate` and `render` accept it beside the plain
 `policy(key, obs, state, params) -> action`.
 """
 

@@ -35,7 +35,7 @@ class Phase:
 class PPOConfig:
     """The learner's settings: its curriculum (`phases`), batch shape, optimiser and PPO loss. What
     network it trains, on which environment, from which seeds and after which distillation are
-    the other branches of `jaxclass.train_config.TrainConfig`."""
+    the other branches of `jaxclass.train.config.TrainConfig`."""
 
     phases: tuple = (Phase(96_000_000, 1, 12), Phase(32_000_000, 1, 6))  # paper §V-C
     num_envs: int = 250  # x rollout_steps = 16000 environment steps per update (Table I)

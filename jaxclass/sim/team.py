@@ -23,6 +23,7 @@ import chex
 import jax
 import jax.numpy as jnp
 
+from jaxclass.features import MATE_DIM
 from jaxclass.sim.classifier import classify
 from jaxclass.sim.drone import fly_quadrotor, move_drone, rotate, sanitize_action, viewpoint_displacement
 from jaxclass.sim.env import StepNoise, draw_noise, move_all_targets, step_info
@@ -34,7 +35,6 @@ from jaxclass.sim.reward import reward as reward_fn
 from jaxclass.sim.state import EnvState, Observation
 
 DRONE_FIELDS = ("drone_pos", "drone_yaw", "drone_vel", "quad_state", "mpc_z", "measurement")
-MATE_DIM = 6  # features of one teammate (`mate_features`)
 
 
 @chex.dataclass

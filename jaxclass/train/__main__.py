@@ -2,6 +2,6 @@
 
 import sys
 
-from jaxclass.train.cli import main
+from jaxclass.cli.train import main
 
 sys.exit(main())

@@ -18,7 +18,8 @@ import numpy as np
 from jax.sharding import PartitionSpec as P
 
 from jaxclass import nets
-from jaxclass.policies import as_stateful, teacher_policy
+from jaxclass.policies import as_stateful
+from jaxclass.train.teacher import teacher_policy
 from jaxclass.ppo import DistillConfig, Phase, make_trainer
 from jaxclass.ppo.distill import AveragedDistillState, DistillState, make_distiller
 from jaxclass.ppo.sharding import DATA, data_mesh, shard_stage, state_specs
@@ -27,7 +28,7 @@ from jaxclass.sim import EnvParams, reset, step_batch
 from jaxclass.sim.team import learner_reset, learner_step
 from jaxclass.train.stages import Stage, distill_phase
 from jaxclass.train.warm_start import warm_started
-from jaxclass.train_config import TrainConfig
+from jaxclass.train.config import TrainConfig
 
 
 def env_params_for(config: TrainConfig, phase: Phase) -> EnvParams:
@@ -91,7 +92,7 @@ def _build(config: TrainConfig, phase: Phase, env_step_batch, num_devices: int):
     net = nets.make(config.network.name, config.network.config)  # the Network: the learner uses its batched form
     env_params = env_params_for(config, phase)
     env_reset = reset
-    if config.network.name == "attention_team":  # a team of drones: the joint action, the team's observation
+    if nets.takes_team(config.network.name):  # a team of drones: the joint action, the team's observation
         env_reset, env_step_batch = learner_reset, jax.vmap(learner_step, in_axes=(0, 0, 0, None))
     net_init = warm_started(net.init, config.network.config)
     tr = make_trainer(config.ppo, env_params, env_reset, net, net_init, env_params.obs_dim, step_batch=env_step_batch,

@@ -25,7 +25,7 @@ from jaxclass.train import compiled, report
 from jaxclass.train.run_folder import RunFolderError, holds_run
 from jaxclass.train.stop_signals import StopSignals
 from jaxclass.train.stages import stage_at, stage_keys, stages_of
-from jaxclass.train_config import PHASE_FIELDS, TrainConfig, as_train_config
+from jaxclass.train.config import PHASE_FIELDS, TrainConfig, as_train_config
 
 CHECKPOINT = "checkpoint.npz"
 POLICY = files.POLICY_FILE  # the final policy in the run folder

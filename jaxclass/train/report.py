@@ -1,6 +1,6 @@
 """What a run reports: per-update metric rows, the progress line, the closing summary, the
 learning-curve figure and the closing table (this run against the handcrafted rule and the
-shipped attention policy, `jaxclass.closing_table`)."""
+shipped attention policy, `jaxclass.evaluation.closing_table`)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-from jaxclass import closing_table, files
+from jaxclass import files, nets
+from jaxclass.evaluation import closing_table
 from jaxclass.policies import load_policy
 from jaxclass.train.stages import stages_of
 
@@ -152,7 +153,7 @@ def closing_episodes(text: str, config) -> int:
 def closing(config, out: Path, episodes: int, log=print) -> dict | None:
     """Print the closing table of the finished run in `out` and write its summary.json (one-drone
     networks; a team's run has its own evaluation, `evaluate --drones`)."""
-    if config.network.name == "attention_team":
+    if nets.takes_team(config.network.name):
         return None
     log(f"closing table: {episodes} episodes per count at {', '.join(map(str, closing_table.COUNTS))} targets ...",
         flush=True)

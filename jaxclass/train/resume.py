@@ -15,7 +15,7 @@ import jax
 from jaxclass import pretrained
 from jaxclass.ppo import checkpoint
 from jaxclass.train.loop import CHECKPOINT
-from jaxclass.train_config import TrainConfig
+from jaxclass.train.config import TrainConfig
 
 
 def saved_run_config(data) -> TrainConfig:
@@ -46,7 +46,7 @@ def _renamed_shipped(config: TrainConfig) -> TrainConfig:
     return config
 
 
-def _resumed_config(folder: Path, ap) -> tuple[TrainConfig, dict]:
+def resumed_config(folder: Path, ap) -> tuple[TrainConfig, dict]:
     """The run's config and its checkpoint's metadata (exit 2 where the folder holds no run)."""
     if not (folder / "config.json").exists():
         ap.error(f"--resume {folder}: no config.json there (not a run folder)")
@@ -66,11 +66,11 @@ def _recorded_layout(meta: dict) -> tuple[int, int | None, str | None]:
     return int(meta.get("processes", 1)), meta.get("devices"), meta.get("backend")
 
 
-def _layout_given(args, job) -> bool:
+def layout_given(args, job) -> bool:
     return args.cpu_devices is not None or args.local_processes is not None or job is not None
 
 
-def _follow_recorded_layout(args, meta: dict) -> None:
+def follow_recorded_layout(args, meta: dict) -> None:
     """A bare --resume continues on the layout the run recorded: its processes and devices per process."""
     processes, devices, _ = _recorded_layout(meta)
     if args.local_processes is None and processes > 1:
@@ -79,7 +79,7 @@ def _follow_recorded_layout(args, meta: dict) -> None:
         args.cpu_devices = str(max(1, devices // processes))
 
 
-def _check_resumed_layout(args, ap, meta: dict, job, given: bool) -> None:
+def check_resumed_layout(args, ap, meta: dict, job, given: bool) -> None:
     """After JAX started: the layout now against the recorded one. A difference the user asked for is said
     in one line (the numerics will differ); one that came unasked (another backend, XLA_FLAGS) exits 2."""
     processes, devices, backend = _recorded_layout(meta)

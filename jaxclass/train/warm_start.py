@@ -9,7 +9,7 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 
-from jaxclass import files
+from jaxclass import files, nets
 from jaxclass.policies import load_policy
 
 
@@ -53,7 +53,7 @@ def warm_started(net_init, network_config):
         raise ValueError(f"network_config.init_seed must be in [0, {seeds - 1}] for {what}, got {network_config.init_seed}")
     base = jax.tree_util.tree_map(lambda x: jnp.asarray(x[network_config.init_seed]), trained.params)
 
-    copied = ("sab", "pma", "heads", "mates") if trained.network == "attention_team" else ("sab", "pma", "heads")
+    copied = ("sab", "pma", "heads", "mates") if nets.takes_team(trained.network) else ("sab", "pma", "heads")
     if "mlp" in base:  # a policy with residual layers (AttentionConfig.mlp_layers) brings them along
         copied += ("mlp",)
 

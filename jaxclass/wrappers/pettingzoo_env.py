@@ -2,7 +2,7 @@
 
 Agents `drone_0 .. drone_{K-1}`. Each agent's observation is one flat `Box`: its target features
 (M x obs_dim, row by row), the target mask (M, as 0/1), its teammates (K - 1 rows of 6) — the
-arrays of `jaxclass.multi_agent.TeamEnv` flattened. Action: `Box(-1, 1, (3,))` per agent. Keys
+arrays of `jaxclass.wrappers.multi_agent.TeamEnv` flattened. Action: `Box(-1, 1, (3,))` per agent. Keys
 as in `jaxclass.wrappers.GymEnv`: `reset(seed=s)` starts from `PRNGKey(s)`, each step splits the
 running key, so an episode equals the functional API's with those keys. The episode ends for
 every agent at once; then `agents` is empty and the caller resets, as PettingZoo expects.
@@ -17,7 +17,7 @@ import jax
 import numpy as np
 from pettingzoo import ParallelEnv
 
-from jaxclass.multi_agent import agent_ids
+from jaxclass.wrappers.multi_agent import agent_ids
 from jaxclass.sim.params import EnvParams
 from jaxclass.sim.team import MATE_DIM, team_reset, team_step
 

@@ -1,16 +1,16 @@
 """Top-down RGB frame of one episode state for the Gymnasium wrappers' `render()`: the drawing of
-`jaxclass.top_down` (the same as `python -m jaxclass.render`) as an image array."""
+`jaxclass.viz.top_down` (the same as `python -m jaxclass.render`) as an image array."""
 
 from __future__ import annotations
 
 import numpy as np
 
 from jaxclass.sim.params import EnvParams
-from jaxclass.top_down import draw_top_down
+from jaxclass.viz.top_down import draw_top_down
 
 
 def render_frame(state, params: EnvParams, size_px: int = 400) -> np.ndarray:
-    """(size_px, size_px, 3) uint8 image of one unbatched state (`jaxclass.top_down.draw_top_down`)."""
+    """(size_px, size_px, 3) uint8 image of one unbatched state (`jaxclass.viz.top_down.draw_top_down`)."""
     import matplotlib
 
     matplotlib.use("Agg")

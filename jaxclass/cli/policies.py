@@ -58,7 +58,7 @@ def markdown(rows: list[dict]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from jaxclass.command_line import ArgumentParser
+    from jaxclass.cli.arguments import ArgumentParser
 
     ap = ArgumentParser(prog="python -m jaxclass policies", description=__doc__.split("\n\n")[0],
                         formatter_class=argparse.RawDescriptionHelpFormatter)

@@ -8,7 +8,7 @@
 - `run`: the training seeds (`RunSettings`).
 
 Saved as the run folder's config.json (`to_dict`, nested by branch) and rebuilt by `--resume`,
-`jaxclass.evaluate` and `jaxclass.render` (`from_dict`, which also reads the flat config.json that
+`jaxclass.cli.evaluate` and `jaxclass.cli.render` (`from_dict`, which also reads the flat config.json that
 runs wrote before the tree: `FLAT_NAMES`). The command line's flags keep their flat names
 (`--num-envs`, `--teacher`, `--seed`, `--randomize-beliefs`); `FLAT_NAMES` says where each goes.
 """
@@ -85,7 +85,7 @@ class TrainConfig:
             if fixed is not None and phase.max_targets != fixed:
                 raise ValueError(f"network_config.max_targets ({fixed}) of the {self.network.name!r} network must "
                                  f"equal every phase's max_targets (phase {i + 1} has {phase.max_targets})")
-        team = self.network.name == "attention_team"
+        team = nets.takes_team(self.network.name)
         if (self.env.num_drones > 1) != team:
             raise ValueError(f"TrainConfig: a team (env num_drones = {self.env.num_drones}) trains the 'attention_team' "
                              f"network and that network trains a team (num_drones >= 2), got network "

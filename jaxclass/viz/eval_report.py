@@ -9,8 +9,11 @@ from pathlib import Path
 import numpy as np
 
 from jaxclass import files
-from jaxclass.command_line import UsageError
 from jaxclass.sim import EnvParams
+
+class MergeError(ValueError):
+    """Results that are not of the same episodes, or name a method twice (`--merge` answers with it, exit 2)."""
+
 
 # what makes two results the same episodes; "env" absent = defaults, "cell_keys" absent = keyed by grid index
 GRID_KEYS = ("targets", "dynamics", "drone", "episodes", "seed", "time_s", "env", "cell_keys")
@@ -27,11 +30,11 @@ def merge_results(parts: list[dict]) -> dict:
     for part in parts:
         for k in GRID_KEYS:
             if _episodes_key(part, k) != _episodes_key(parts[0], k):
-                raise UsageError(f"--merge: results differ in {k} ({part.get(k)!r} vs {parts[0].get(k)!r}): "
+                raise MergeError(f"--merge: results differ in {k} ({part.get(k)!r} vs {parts[0].get(k)!r}): "
                                  "not the same episodes")
         for name, cells in part["methods"].items():
             if name in merged["methods"]:
-                raise UsageError(f"--merge: method {name!r} appears twice")
+                raise MergeError(f"--merge: method {name!r} appears twice")
             merged["methods"][name] = cells
     return merged
 

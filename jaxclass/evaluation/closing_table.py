@@ -20,7 +20,7 @@ import numpy as np
 from jaxclass import files
 from jaxclass.policies.handcrafted import handcrafted
 from jaxclass.policies.networks import TrainedPolicy, load_shipped
-from jaxclass.rollout import run_episodes, run_network_episodes
+from jaxclass.evaluation.rollout import run_episodes, run_network_episodes
 from jaxclass.sim import EnvParams
 
 COUNTS = (3, 5, 10)

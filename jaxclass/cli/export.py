@@ -31,7 +31,7 @@ import jax
 import jax.numpy as jnp
 
 from jaxclass import __version__, features, files, pretrained
-from jaxclass.command_line import ArgumentParser, write_failed
+from jaxclass.cli.arguments import ArgumentParser, write_failed
 
 EXPORTABLE = ("attention", "deepsets", "lstm")
 ONNX_FILE, CONTRACT_FILE = "policy.onnx", "contract.json"

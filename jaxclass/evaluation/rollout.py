@@ -45,7 +45,7 @@ def run_network_episodes(key: jax.Array, network: str, net_params, params: EnvPa
     """`run_episodes(..., series=True)` of network `network` (its `network_config`, None: the default) with parameters
     `net_params` as a traced argument, so evaluating many parameter values (a learning curve,
     several seeds) compiles once. Acts with the mean of the Gaussian, or a sample of it with
-    `stochastic`; a single-target network is run sequentially (as `jaxclass.evaluate` does)."""
+    `stochastic`; a single-target network is run sequentially (as `jaxclass.cli.evaluate` does)."""
     _, apply = nets.make(network, network_config)
     if network == "single_target":
         init, act = as_stateful(Sequential(network_on_target(apply, net_params)))

@@ -18,21 +18,23 @@ from pathlib import Path
 
 import jax
 
-from jaxclass import host_heap, launch, settings
-from jaxclass.command_line import ArgumentParser
+from jaxclass import settings
+from jaxclass.cli import host_heap
+from jaxclass.train import launch
+from jaxclass.cli.arguments import ArgumentParser
 from jaxclass.files import WriteError, write_error
-from jaxclass.policies import teacher_policy
+from jaxclass.train.teacher import teacher_policy
 from jaxclass.ppo import Phase, checkpoint
 from jaxclass.ppo.trainer import check_shards
 from jaxclass.sim import EnvParams
 from jaxclass.sim.classifier import check_observation_files
 from jaxclass.train import run_folder
-from jaxclass.train.resume import (_check_resumed_layout, _follow_recorded_layout, _layout_given, _resumed_config,
+from jaxclass.train.resume import (check_resumed_layout, follow_recorded_layout, layout_given, resumed_config,
                                    saved_run_config)  # noqa: F401 (saved_run_config: read here since 2026-12-23)
 from jaxclass.train.loop import CHECKPOINT, NonFiniteLoss, run
 from jaxclass.train.warm_start import check_init_from
 from jaxclass.train.report import closing, closing_episodes, remember_closing, resumed_closing
-from jaxclass.train_config import FLAT_NAMES, PRESETS, NetworkSettings, TrainConfig, assign_env, assign_net, merge, nest
+from jaxclass.train.config import FLAT_NAMES, PRESETS, NetworkSettings, TrainConfig, assign_env, assign_net, merge, nest
 
 DESCRIPTION = ("Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|distill|ppo|paper] "
                "[flags]`.")
@@ -88,7 +90,8 @@ def make_parser() -> argparse.ArgumentParser:
                                                 "layout it recorded (bit-identical to an uninterrupted run)")
     ap.add_argument("--closing-episodes", default=None, metavar="N|auto",
                     help="episodes per count of the closing table (this run against handcrafted and the shipped "
-                         "attention policy at 3, 5, 10 targets, also written to summary.json; jaxclass.closing_table); "
+                         "attention policy at 3, 5, 10 targets, also written to summary.json; "
+                         "jaxclass.evaluation.closing_table); "
                          "0: none; auto (the default): 16 for runs of at least 1M env steps, none for shorter ones; "
                          "--resume keeps the run's first choice unless given again")
     ap.add_argument("--stop-after", type=int, metavar="UPDATES",
@@ -251,15 +254,15 @@ def _spawn(args, ap, argv: list[str], config, out: Path, resume: bool) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    host_heap.keep_heap()  # before XLA allocates: freed buffers stay in the heap (jaxclass/host_heap.py)
+    host_heap.keep_heap()  # before XLA allocates: freed buffers stay in the heap (jaxclass/cli/host_heap.py)
     ap = make_parser()
     args = ap.parse_args(argv)
     job = _check_flags(args, ap)
     writer = job is None or job[2] == 0  # the process that writes the run folder
     resume = args.resume is not None
     if resume:
-        (config, meta), given = _resumed_config(args.resume, ap), _layout_given(args, job)
-        _follow_recorded_layout(args, meta)
+        (config, meta), given = resumed_config(args.resume, ap), layout_given(args, job)
+        follow_recorded_layout(args, meta)
     else:
         config = config_from_args(args, ap, check_teacher=False)  # loading a teacher would start JAX
     out = _claim_folder(args, ap, resume, writer)
@@ -272,7 +275,7 @@ def main(argv: list[str] | None = None) -> int:
         return _spawn(args, ap, argv, config, out, resume)
     _start_jax(args, ap, config, job, check_teacher=not resume)
     if resume:
-        _check_resumed_layout(args, ap, meta, job, given)
+        check_resumed_layout(args, ap, meta, job, given)
     try:
         if not resume and jax.process_index() == 0:
             remember_closing(out, episodes)
