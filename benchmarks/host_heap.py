@@ -93,14 +93,8 @@ def finish(p: subprocess.Popen, log: Path, t0: float, prefix: str, status: int, 
             "kernel_share": usage.ru_stime / cpu, "wall_s": wall}
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--workloads", default="dagger,ppo")
-    ap.add_argument("--dagger-updates", type=int, default=4, help="DAgger updates per run (the first not timed)")
-    ap.add_argument("--ppo-updates", type=int, default=8, help="PPO updates per run (the first chunk of 2 not timed)")
-    ap.add_argument("--rounds", type=int, default=2, help="side-by-side rounds, the cores swapped each round")
-    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
-    args = ap.parse_args(argv)
+def _checked(args, ap) -> tuple[list, list, dict]:
+    """(cores, workload names, their train flags) of the arguments; ap.error on bad ones."""
     cores = sorted(os.sched_getaffinity(0))
     if len(cores) < 2:
         ap.error("needs two cores (the two variants run side by side, one per core)")
@@ -111,6 +105,18 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(str(err))
     if args.dagger_updates < 2 or args.ppo_updates < 4:
         ap.error("--dagger-updates must be >= 2 and --ppo-updates >= 4 (the first chunk is not timed)")
+    return cores, names, flags
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workloads", default="dagger,ppo")
+    ap.add_argument("--dagger-updates", type=int, default=4, help="DAgger updates per run (the first not timed)")
+    ap.add_argument("--ppo-updates", type=int, default=8, help="PPO updates per run (the first chunk of 2 not timed)")
+    ap.add_argument("--rounds", type=int, default=2, help="side-by-side rounds, the cores swapped each round")
+    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parent / "results")
+    args = ap.parse_args(argv)
+    cores, names, flags = _checked(args, ap)
     info = machine.describe()
     print(f"machine: {machine.headline(info)}", flush=True)
     rows = []

@@ -35,7 +35,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine  # noqa: E402
 from jaxclass import nets  # noqa: E402
 from jaxclass.features import CLASSIFIED, NUM_FEATURES  # noqa: E402
-from jaxclass.ppo.batch_apply import batch_apply  # noqa: E402
+from jaxclass.ppo.losses import batch_apply  # noqa: E402
 
 D_IN = NUM_FEATURES
 LAYERED = nets.AttentionConfig(mlp_layers=2, mlp_width=256)  # the residual layers after the pooling (issue 28)

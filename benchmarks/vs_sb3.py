@@ -29,6 +29,16 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from benchmarks import machine  # noqa: E402
 
 
+def _infos(info, term, trunc, num_envs: int, steps: int, classified: list) -> list[dict]:
+    """SB3's per-env infos of one step (the final observation of each finished episode); each finished
+    episode's (step count, classified fraction) appended to `classified`."""
+    infos = [{} for _ in range(num_envs)]
+    for i in np.flatnonzero(term | trunc):
+        infos[i] = {"terminal_observation": info["final_obs"][i], "TimeLimit.truncated": bool(trunc[i] and not term[i])}
+        classified.append((steps, float(info["classified_fraction"][i])))
+    return infos
+
+
 def make_adapter(venv):
     """SB3's VecEnv interface over a Gymnasium SAME_STEP vector env."""
     from stable_baselines3.common.vec_env import VecEnv
@@ -51,11 +61,7 @@ def make_adapter(venv):
             obs, r, term, trunc, info = venv.step(self._actions)
             self.steps += self.num_envs
             done = term | trunc
-            infos = [{} for _ in range(self.num_envs)]
-            for i in np.flatnonzero(done):
-                infos[i] = {"terminal_observation": info["final_obs"][i], "TimeLimit.truncated": bool(trunc[i] and not term[i])}
-                self.classified.append((self.steps, float(info["classified_fraction"][i])))
-            return obs, r, done, infos
+            return obs, r, done, _infos(info, term, trunc, self.num_envs, self.steps, self.classified)
 
         def close(self):
             pass

@@ -40,7 +40,7 @@ import numpy as np
 
 from jaxclass.policies.networks import load_policy, load_shipped
 from jaxclass.policies.search import around
-from jaxclass.ppo import distribution as dist
+from jaxclass.ppo.losses import sample_action
 from jaxclass.sim import EnvParams, observe, reset, step_no_reset
 
 
@@ -55,7 +55,7 @@ def snapshots(key, search, env: EnvParams, episodes: int, every: int, count: int
     (count, episodes) and whether each episode was still running."""
     def act(k, obs):
         mean, log_std, _ = search.apply(search.net_params, obs.features, obs.mask)
-        return dist.sample(k, mean, log_std)
+        return sample_action(k, mean, log_std)
 
     def one_step(carry, k):
         obs, s, done = carry

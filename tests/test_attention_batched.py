@@ -10,7 +10,7 @@ import pytest
 from benchmarks.nets_throughput import with_autodiff_formulas
 from jaxclass import nets
 from jaxclass.features import NUM_FEATURES
-from jaxclass.ppo.batch_apply import batch_apply
+from jaxclass.ppo.losses import batch_apply
 
 
 def _plain_apply(config):

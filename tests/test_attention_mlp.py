@@ -10,7 +10,7 @@ import pytest
 from jaxclass import files, nets
 from jaxclass.policies import load_policy
 from jaxclass.policies.networks import load_shipped, save_policy
-from jaxclass.ppo.batch_apply import batch_apply
+from jaxclass.ppo.losses import batch_apply
 from jaxclass.sim import EnvParams, observe, reset
 from jaxclass.train import warm_started
 

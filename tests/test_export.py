@@ -89,7 +89,6 @@ def test_the_contract_says_what_to_feed(exported):
 
 
 @pytest.mark.parametrize("policy, says", [("single_target", "cannot be exported yet"),
-                                          ("attention_team", "cannot be exported"),
                                           ("attention_exit", "retired in 0.2.0"), ("nosuch", "must be a shipped"),
                                           ("search", "not a network")])
 def test_what_cannot_be_exported_is_one_line(policy, says, tmp_path):
@@ -218,3 +217,33 @@ def test_closed_loop_the_exported_policy_classifies_what_jax_classifies(deployed
     drift = np.abs(onnx_actions[:steps] - jax_actions[:steps]).max(axis=(1, 2))
     print("largest action difference by step 1/10/100/last:", drift[0], drift[9], drift[99], drift[-1])
     assert drift[:10].max() <= 1e-4, drift[:10]  # float rounding at the start, the loop's small drift later
+
+
+@pytest.mark.slow
+def test_the_team_policy_exports_with_one_observation_per_drone(tmp_path):
+    """attention_team: 1,024 team observations (2 drones, 5-40 targets, after random steps): onnxruntime's joint
+    action (batch, drones, 3) equals the JAX team policy's within 5e-5 (the worst 1.1e-5 on an AMD EPYC: a
+    deeper network than the single drone's, so float rounding adds up a little more)."""
+    from jaxclass.policies.networks import load_shipped
+    from jaxclass.sim.team import learner_reset, learner_step
+
+    terms = export.export("attention_team", tmp_path)
+    k = terms["environment"]["num_drones"]
+    assert terms["inputs"]["features"]["shape"][1] == k and terms["outputs"]["action"]["shape"] == ["batch", k, 3]
+    session = ort.InferenceSession(str(tmp_path / export.ONNX_FILE), providers=["CPUExecutionProvider"])
+    (named,) = resolve_policies("attention_team")
+    policy = named.policies[0]
+    act = jax.jit(jax.vmap(lambda f, m: policy(None, _Obs(f, m), None, None)))
+    env0, seen, worst = load_shipped("attention_team").env, 0, 0.0
+    for count in (5, 12, 20, 40):
+        for dynamics in ("constant_velocity", "social_forces"):
+            env = env0.replace(min_targets=count, max_targets=count, dynamics=dynamics)
+            keys = jax.random.split(jax.random.PRNGKey(count), 128)
+            obs, state = jax.vmap(learner_reset, in_axes=(0, None))(keys, env)
+            a = jax.random.uniform(jax.random.PRNGKey(5), (128, 3 * k), minval=-1, maxval=1)
+            obs, *_ = jax.jit(jax.vmap(learner_step, in_axes=(0, 0, 0, None)), static_argnums=3)(keys, state, a, env)
+            f, m = np.asarray(obs.features), np.asarray(obs.mask)
+            got = session.run(None, {"features": f, "mask": m})[0]
+            worst = max(worst, float(np.abs(got - np.asarray(act(jnp.asarray(f), jnp.asarray(m)))).max()))
+            seen += len(f)
+    assert seen >= 1000 and worst <= 5e-5, (seen, worst)

@@ -11,7 +11,7 @@ import pytest
 from jaxclass import train
 from jaxclass.cli import train as train_cli
 from jaxclass.ppo import Phase, PPOConfig
-from jaxclass.cli.train import saved_run_config
+from jaxclass.train.resume import saved_run_config
 
 # 3 distillation updates then 3 PPO updates, 2 updates per chunk: each stage ends on a chunk of 1
 EXACT = train.TrainConfig().with_flags(phases=(Phase(3 * 512, 1, 2),), num_envs=16, rollout_steps=32, minibatch_size=256,

@@ -7,7 +7,7 @@ import pytest
 
 from jaxclass import nets
 from jaxclass.policies.search import Search
-from jaxclass.ppo.batch_apply import batch_apply
+from jaxclass.ppo.losses import batch_apply
 from jaxclass.ppo.distill import distill_loss
 from jaxclass.sim import EnvParams, reset
 from experiments import loss_pulls

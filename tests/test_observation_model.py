@@ -74,3 +74,18 @@ def test_the_simulator_does_not_import_perception():
             names = [a.name for a in node.names] if isinstance(node, ast.Import) else \
                 [node.module or ""] if isinstance(node, ast.ImportFrom) else []
             assert not any(n.startswith("jaxclass.perception") for n in names), path.name
+
+
+def test_the_command_lines_offer_every_registered_model(oracle, tmp_path, capsys):
+    """`--observation-model` takes its choices from the registry: one's own model, registered before the
+    command line is built, is named there and reaches the environment evaluate runs; the printed
+    environment says it came from the flag, not from the policy's record."""
+    from jaxclass.cli import evaluate
+
+    assert "test_oracle" in evaluate._parser().format_help()
+    code = evaluate.main(["--policy", "handcrafted", "--observation-model", "test_oracle", "--env", "num_classes=3",
+                          "--targets", "2", "--episodes", "2", "--dynamics", "constant_velocity",
+                          "--out", str(tmp_path / "eval")])
+    out = capsys.readouterr().out
+    assert code == 0 and "observation_model='test_oracle'" in out
+    assert "(the defaults, --env and --observation-model on top)" in out

@@ -206,7 +206,7 @@ def test_files_of_todays_format_still_load():
                                          env=dict(raw["env"], features="paper"),
                                          network_config=dict(raw["network_config"], mlp_layers=0, mlp_width=256))
     assert TrainConfig.from_dict(tree) == config
-    from jaxclass.cli.train import saved_run_config
+    from jaxclass.train.resume import saved_run_config
     assert saved_run_config(raw).ppo.last_chunk == "whole"  # the run itself resumes as it was trained
     trained = load_policy(data / "policy_2026-12-17.npz")
     assert trained.network == "deepsets" and trained.env.fusion_info_power == 4.0

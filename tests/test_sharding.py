@@ -11,7 +11,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from jaxclass.ppo.loss import Batch, ppo_loss
+from jaxclass.ppo.losses import Batch, ppo_loss
 
 
 def test_split_minibatch_gradient_equals_the_whole_minibatch():

@@ -4,7 +4,7 @@ import ast
 from pathlib import Path
 
 PKG = Path(__file__).resolve().parents[1] / "jaxclass"
-MAX_LINES = 300  # complexity (C901 <= 12) is ruff's job: pyproject.toml [tool.ruff.lint.mccabe]
+MAX_LINES = 300  # complexity (C901 <= 10) is ruff's job: pyproject.toml [tool.ruff.lint.mccabe]
 
 
 def _package(path: Path) -> str:

@@ -48,7 +48,7 @@ def test_retired_names_on_the_command_lines_and_in_recorded_runs(capsys):
     import dataclasses
 
     from jaxclass import train
-    from jaxclass.cli.train import saved_run_config
+    from jaxclass.train.resume import saved_run_config
 
     p = subprocess.run([sys.executable, "-m", "jaxclass.cli.evaluate", "--policy", "attention_exit"], capture_output=True,
                        text=True, timeout=120)

@@ -11,6 +11,7 @@ import argparse
 import sys
 
 from jaxclass.files import WriteError, write_error
+from jaxclass.sim import observation_model
 from jaxclass.sim.params import DRONE_MODELS
 
 DRONE_ALIASES = {"mpc": "quadrotor"}  # old --drone name -> EnvParams.drone_model
@@ -46,9 +47,11 @@ def add_episode_arguments(ap: argparse.ArgumentParser, dynamics_help: str, env_h
     ap.add_argument("--drone", choices=DRONE_MODELS + tuple(DRONE_ALIASES),
                     help="EnvParams.drone_model (mpc: quadrotor, the earlier name); default: the trained policy's")
     ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE", help=env_help)
-    ap.add_argument("--observation-model", choices=("synthetic", "cnn"),
-                    help="cnn: the CNN reads the camera's crops (paper §VII; ten digit classes unless --env "
-                         "num_classes=...; docs/perception.md); default: the trained policy's")
+    ap.add_argument("--observation-model", choices=observation_model.names(),
+                    help="a registered observation model (jaxclass.sim.observation_model; a script that registers its "
+                         "own before calling main can name it here); cnn: the CNN reads the camera's crops (paper "
+                         "§VII; ten digit classes unless --env num_classes=...; docs/perception.md); default: the "
+                         "trained policy's")
     ap.add_argument("--drones", type=int, help=drones_help)
 
 

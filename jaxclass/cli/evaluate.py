@@ -188,6 +188,14 @@ def _parser() -> ArgumentParser:
     return ap
 
 
+def _env_source(trained_env: bool, args) -> str:
+    """Where the printed environment came from: the trained policy's record, the flags on top, or neither."""
+    flags = " and ".join(f for f, v in (("--env", args.env), ("--observation-model", args.observation_model)) if v)
+    if trained_env:
+        return f" (the trained policy's, {flags} on top)" if flags else " (recorded by the trained policy)"
+    return f" (the defaults, {flags} on top)" if flags else ""
+
+
 def _merged(folders: str) -> tuple[dict, int]:
     """`--merge`: the results of these output folders as one (UsageError where they are not the same episodes)."""
     parts = []
@@ -226,7 +234,7 @@ def _evaluated(args) -> dict:
                              f"slots; evaluate it with --targets {p.fixed_targets}")
     changed = {k: v for k, v in env.changed_fields().items() if k not in ("min_targets", "max_targets")}
     print(f"environment: {'defaults' if not changed else ', '.join(f'{k}={v!r}' for k, v in changed.items())}"
-          f"{' (recorded by the trained policy)' if trained_env else ''}; dynamics {','.join(dynamics)}; {drone} drone")
+          f"{_env_source(trained_env, args)}; dynamics {','.join(dynamics)}; {drone} drone")
     return evaluate({p.name: p.policies for p in named}, targets, dynamics, drone, args.episodes, args.seed,
                     args.time_s, env=env, assign=args.assign)
 

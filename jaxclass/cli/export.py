@@ -11,10 +11,10 @@ trained on, the jaxclass version and the sha256 of the source policy file.
 
 The converter is jax2onnx (the `[deploy]` extra: jax2onnx, onnx, onnxruntime): it traces the same `apply`
 that training and evaluation run, so there is no second implementation of the network to keep in step. Set
-networks `attention`, `deepsets` and `lstm` export (the LSTM reads one observation's targets as a sequence
-sorted by distance and keeps no state between steps; its target axis is fixed at `max_targets`); the team
-network, the single-target network (flown through the sequential extension), the search and the
-hand-written rule answer with one line, exit 2.
+networks `attention`, `deepsets`, `lstm` (it reads one observation's targets as a sequence sorted by
+distance and keeps no state between steps; its target axis is fixed) and `attention_team` (one observation
+per drone, the joint action) export; the single-target network (flown through the sequential extension), the
+search and the hand-written rule answer with one line, exit 2.
 """
 
 from __future__ import annotations
@@ -30,10 +30,11 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 
-from jaxclass import __version__, features, files, pretrained
+from jaxclass import __version__, features, files, nets, pretrained
+from jaxclass.features import MATE_DIM
 from jaxclass.cli.arguments import ArgumentParser, write_failed
 
-EXPORTABLE = ("attention", "deepsets", "lstm")
+EXPORTABLE = ("attention", "deepsets", "lstm", "attention_team")
 ONNX_FILE, CONTRACT_FILE = "policy.onnx", "contract.json"
 DETECTOR_FILE, DETECTOR_CONTRACT_FILE = "detector.onnx", "detector_contract.json"
 # networks whose target axis is fixed (pad with mask False): the LSTM sorts its targets by distance, and
@@ -122,10 +123,23 @@ def contract(trained, path: Path, seed_index: int, max_targets: int | None = Non
     }
 
 
-def act_function(trained, seed_index: int = 0):
-    """(features (B, M, F), mask (B, M)) -> (action (B, 3), value (B,)): the policy as evaluate flies it."""
-    from jaxclass import nets
+def _as_team(terms: dict, drones: int) -> dict:
+    """The contract of a team network: one observation per drone (`jaxclass.sim.team.learner_observation`)."""
+    f = terms["inputs"]["features"]
+    dim = f["shape"][2] + 1
+    f["shape"], terms["inputs"]["mask"]["shape"] = ["batch", drones, "rows", dim], ["batch", drones, "rows"]
+    f["team_rows"] = (f"per drone (its body frame): its target rows (the columns below, then a 0 flag column), then "
+                      f"its {drones - 1} teammate row(s): MATE_DIM = {MATE_DIM} columns (relative position / "
+                      f"obs_pos_scale, relative velocity / obs_vel_scale, cos and sin of the yaw difference), zeros to "
+                      f"{dim - 1} columns, then a 1 flag column; the teammates' mask is True")
+    terms["outputs"]["action"]["shape"] = ["batch", drones, 3]
+    terms["outputs"]["action"]["meaning"] += "; one row per drone, in the drones' order"
+    return terms
 
+
+def act_function(trained, seed_index: int = 0):
+    """(features (B, M, F), mask (B, M)) -> (action (B, 3), value (B,)): the policy as evaluate flies it (a team
+    network: (B, K, rows, F + 1), (B, K, rows) -> (B, K, 3), (B,))."""
     seeds = jax.tree_util.tree_leaves(trained.params)[0].shape[0]
     if not 0 <= seed_index < seeds:
         raise ExportError(f"--seed-index must be in [0, {seeds - 1}] for this policy, got {seed_index}")
@@ -134,6 +148,7 @@ def act_function(trained, seed_index: int = 0):
 
     def act(features, mask):
         mean, _, value = jax.vmap(apply, in_axes=(None, 0, 0))(params, features, mask)
+        mean = mean.reshape(features.shape[:-2] + (3,))  # a team network's joint action: (B, K, 3)
         return jnp.clip(mean, -1.0, 1.0), value
 
     return act
@@ -163,14 +178,14 @@ def export(policy: str, out: str | Path, seed_index: int = 0, max_targets: int |
     trained, path = _source(policy)
     if trained.network not in EXPORTABLE:
         raise ExportError(f"--policy {policy}: network {trained.network!r} cannot be exported yet (exportable: "
-                          f"{', '.join(EXPORTABLE)}; the team's observation and the sequential single-target flight are "
-                          "not in the graph)")
+                          f"{', '.join(EXPORTABLE)}; the sequential single-target flight is not in the graph)")
     to_onnx = _converter()
     act = act_function(trained, seed_index)
     terms = contract(trained, path, seed_index, max_targets)
-    _, targets, dim = terms["inputs"]["features"]["shape"]
-    model = to_onnx(act, [jax.ShapeDtypeStruct(("batch", targets, dim), jnp.float32),
-                          jax.ShapeDtypeStruct(("batch", targets), jnp.bool_)],
+    if nets.takes_team(trained.network):
+        terms = _as_team(terms, trained.env.num_drones)
+    shape = tuple(terms["inputs"]["features"]["shape"])
+    model = to_onnx(act, [jax.ShapeDtypeStruct(shape, jnp.float32), jax.ShapeDtypeStruct(shape[:-1], jnp.bool_)],
                     model_name=f"jaxclass_{trained.network}", opset=OPSET,
                     input_names=["features", "mask"], output_names=["action", "value"])
     _write(Path(out), ONNX_FILE, model, CONTRACT_FILE, terms)

@@ -20,7 +20,6 @@ import jax
 
 from jaxclass import settings
 from jaxclass.cli import host_heap
-from jaxclass.train import launch
 from jaxclass.cli.arguments import ArgumentParser
 from jaxclass.files import WriteError, write_error
 from jaxclass.train.teacher import teacher_policy
@@ -28,9 +27,8 @@ from jaxclass.ppo import Phase, checkpoint
 from jaxclass.ppo.trainer import check_shards
 from jaxclass.sim import EnvParams
 from jaxclass.sim.classifier import check_observation_files
-from jaxclass.train import run_folder
-from jaxclass.train.resume import (check_resumed_layout, follow_recorded_layout, layout_given, resumed_config,
-                                   saved_run_config)  # noqa: F401 (saved_run_config: read here since 2026-12-23)
+from jaxclass.train import launch, run_folder
+from jaxclass.train.resume import check_resumed_layout, follow_recorded_layout, layout_given, resumed_config
 from jaxclass.train.loop import CHECKPOINT, NonFiniteLoss, run
 from jaxclass.train.warm_start import check_init_from
 from jaxclass.train.report import closing, closing_episodes, remember_closing, resumed_closing
@@ -276,10 +274,15 @@ def main(argv: list[str] | None = None) -> int:
     _start_jax(args, ap, config, job, check_teacher=not resume)
     if resume:
         check_resumed_layout(args, ap, meta, job, given)
+    return _train_and_close(ap, config, out, resume, episodes, args.stop_after)
+
+
+def _train_and_close(ap, config, out, resume: bool, episodes: int, stop_after) -> int:
+    """The run, then its closing table; each way it can end as an exit status with one line."""
     try:
         if not resume and jax.process_index() == 0:
             remember_closing(out, episodes)
-        result = run(config, out, resume, stop_after=args.stop_after)
+        result = run(config, out, resume, stop_after=stop_after)
         if result and not result.get("stopped") and episodes:
             closing(config, out, episodes)
     except checkpoint.ArtifactError as err:  # a checkpoint of another configuration

@@ -10,7 +10,7 @@ layer (the formulas of `nets/layer_norm.py` and `nets/attention.py`, plus linear
 dW = x^T dy summed over batch and targets in one product, dx = dy W^T). Autodiff through
 `vmap` leaves XLA:CPU many layout copies and small reductions; this form made a PPO minibatch
 step 1.4-1.5x faster on one core of a 2-core CPU, 1.7x over plain autodiff (docs/nets.md). The
-learner uses it through `Network.apply_batched` (`jaxclass.ppo.batch_apply`).
+learner uses it through `Network.apply_batched` (`jaxclass.ppo.losses.batch_apply`).
 
 `matmul_dtype="bfloat16"` (`AttentionConfig.matmul_dtype`, opt-in) rounds the inputs of the
 64-wide products (the two residual blocks, PMA's key/value projection, the `mlp_layers` residual

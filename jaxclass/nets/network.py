@@ -10,7 +10,7 @@ target_features (d,))` where the network reads a single target (the single-targe
 A `Network` is called as its `apply`, and unpacks as `init, apply = nets.make(name)` (plain
 functions, the form every caller used before it had a type). Give the learner the `Network`
 itself (`make_trainer(..., network, ...)`) so that it uses the batched form
-(`jaxclass.ppo.batch_apply`); a plain `apply` is batched by `jax.vmap`.
+(`jaxclass.ppo.losses.batch_apply`); a plain `apply` is batched by `jax.vmap`.
 """
 
 from __future__ import annotations

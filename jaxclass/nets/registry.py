@@ -53,7 +53,7 @@ def make(name: str, config=None):
 
     `params = init(key, obs_dim)`; `mean, log_std, value = apply(params, features, mask)` for
     one observation (features (M, obs_dim), mask (M,)); batch with `jax.vmap` or
-    `jaxclass.ppo.batch_apply`.
+    `jaxclass.ppo.losses.batch_apply`.
     """
     config_cls, factory = _lookup(name)
     config = config_cls() if config is None else config

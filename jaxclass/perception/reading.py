@@ -44,12 +44,11 @@ def check_cnn(params: EnvParams) -> None:
 
 
 def with_observation_model(env: EnvParams, model: str, num_classes: int | None = None) -> EnvParams:
-    """`env` read by `model` ("synthetic" or "cnn"): the CNN drops any pose library and reads
-    `num_classes` digits (default: all ten); the synthetic model keeps `env`'s class count
-    unless given one."""
+    """`env` read by registered observation model `model`: the CNN drops any pose library and reads
+    `num_classes` digits (default: all ten); any other model keeps `env`'s class count unless given one."""
     if model == "cnn":
         return env.replace(observation_model="cnn", pose_library="", num_classes=num_classes or 10)
-    return env.replace(observation_model="synthetic", num_classes=num_classes or env.num_classes)
+    return env.replace(observation_model=model, num_classes=num_classes or env.num_classes)
 
 
 def reading_from_probs(probs: jnp.ndarray, detected: jnp.ndarray, num_classes: int,

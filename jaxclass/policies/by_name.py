@@ -73,9 +73,8 @@ def _shipped(name: str):
         raise PolicySpecError(f"--policy: {err}")
 
 
-def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str | None = None) -> list[NamedPolicy]:
-    """Comma-separated names -> one `NamedPolicy` each, in order (`search` with its
-    `--search FIELD=VALUE` settings, around `search_prior`)."""
+def _names(spec: str, search_texts, search_prior) -> list[str]:
+    """The names of `--policy` (PolicySpecError for an empty one, or search settings without the search)."""
     names = [s.strip() for s in spec.split(",")]
     if spec.strip() and "" in names:
         raise PolicySpecError(f"--policy: an empty name in {spec!r} (two commas in a row, or one at an end)")
@@ -84,6 +83,13 @@ def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str 
         raise PolicySpecError("--search sets the search's fields: add 'search' to --policy")
     if search_prior is not None and SEARCH not in names:
         raise PolicySpecError("--search-prior is the prior of --policy search: add 'search' to --policy")
+    return names
+
+
+def resolve_policies(spec: str, search_texts: list[str] = (), search_prior: str | None = None) -> list[NamedPolicy]:
+    """Comma-separated names -> one `NamedPolicy` each, in order (`search` with its
+    `--search FIELD=VALUE` settings, around `search_prior`)."""
+    names = _names(spec, search_texts, search_prior)
     out, folders, leads_to = [], {}, {}
     for name in names:
         if name == SEARCH:

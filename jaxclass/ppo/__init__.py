@@ -3,11 +3,8 @@
 See docs/training.md. `make_trainer` builds the pure functions of one curriculum phase.
 """
 
-from jaxclass.ppo.batch_apply import batch_apply
 from jaxclass.ppo.config import DistillConfig, Phase, PPOConfig
-from jaxclass.ppo.gae import gae
-from jaxclass.ppo.kl_coef import update_kl_coef
-from jaxclass.ppo.loss import Batch, ppo_loss
+from jaxclass.ppo.losses import Batch, batch_apply, gae, ppo_loss, update_kl_coef
 from jaxclass.ppo.trainer import Trainer, TrainState, make_optimizer, make_trainer
 
 __all__ = ["Batch", "DistillConfig", "PPOConfig", "Phase", "TrainState", "Trainer", "batch_apply", "gae", "make_optimizer",

@@ -15,7 +15,7 @@ from typing import Callable, NamedTuple
 import jax
 import jax.numpy as jnp
 
-from jaxclass.ppo.gae import gae
+from jaxclass.ppo.losses import gae
 from jaxclass.ppo.sharding import psum, rollout_keys
 
 EPISODE_KEYS = ("episode_return", "episode_length", "classified_fraction", "num_misclassified")

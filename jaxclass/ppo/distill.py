@@ -39,11 +39,10 @@ import chex
 import jax
 import jax.numpy as jnp
 
-from jaxclass.ppo import distribution as dist
-from jaxclass.ppo.batch_apply import batch_apply
 from jaxclass.ppo.config import GAIN_WEIGHT_CAP, DistillConfig, PPOConfig
 from jaxclass.ppo.collect import collect, episode_means, flatten
-from jaxclass.ppo.optimizer import make_distill_optimizer, minibatch_epochs
+from jaxclass.ppo.losses import batch_apply, gaussian_log_prob, sample_action
+from jaxclass.ppo.trainer import make_distill_optimizer, minibatch_epochs
 from jaxclass.ppo.sharding import local_key, pmean
 from jaxclass.ppo.trainer import check_shards
 
@@ -115,7 +114,7 @@ def distill_loss(params, apply, batch: dict, vf_coef: float, vf_clip: float, val
         value = batch_apply(apply)(value_head_only(params), batch["features"], batch["mask"])[2]
     sq = jnp.sum(jnp.square(mean - batch["label"]), axis=-1)
     bc = jnp.mean(sq * label_weights(batch["weight"])) if "weight" in batch else jnp.mean(sq)
-    nll = -jnp.mean(dist.log_prob(batch["label"], jax.lax.stop_gradient(mean), log_std))
+    nll = -jnp.mean(gaussian_log_prob(batch["label"], jax.lax.stop_gradient(mean), log_std))
     vf = jnp.mean(jnp.minimum(jnp.square(value - batch["target"]), vf_clip))
     total = bc + nll + vf_coef * vf
     return total, {"loss": total, "bc_loss": bc, "nll": nll, "vf_loss": vf}
@@ -137,6 +136,15 @@ def _averaged(new: DistillState, old: DistillState, decay: float, metrics: dict)
     return new
 
 
+def _check_arguments(config: PPOConfig, distill: DistillConfig, num_shards: int, teacher_weight) -> None:
+    if (distill.label_weight != "uniform") != (teacher_weight is not None):
+        raise ValueError(f"make_distiller: DistillConfig.label_weight={distill.label_weight!r} needs teacher_weight "
+                         f"given exactly when it is not 'uniform'")
+    if distill.steps <= 0:
+        raise ValueError("make_distiller needs DistillConfig.steps > 0")
+    check_shards(config, num_shards)
+
+
 def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset: Callable, step_batch: Callable, apply: Callable,
                    net_init: Callable, obs_dim: int, teacher_init: Callable, teacher_act: Callable,
                    axis_name: str | None = None, num_shards: int = 1,
@@ -148,12 +156,7 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
     it replaces `teacher_init` / `teacher_act` (still used for the first episode's carry).
     `teacher_weight(carry) -> weight`: a label's raw weight from the teacher's carry after it labelled
     (per episode; `Search.gain`), used where `distill.label_weight` is not "uniform"."""
-    if (distill.label_weight != "uniform") != (teacher_weight is not None):
-        raise ValueError(f"make_distiller: DistillConfig.label_weight={distill.label_weight!r} needs teacher_weight "
-                         f"given exactly when it is not 'uniform'")
-    if distill.steps <= 0:
-        raise ValueError("make_distiller needs DistillConfig.steps > 0")
-    check_shards(config, num_shards)
+    _check_arguments(config, distill, num_shards, teacher_weight)
     n, t_len = config.num_envs // num_shards, config.rollout_steps
     optimizer = make_distill_optimizer(config, distill)
     v_apply = batch_apply(apply)
@@ -184,7 +187,7 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
             # there: jaxclass/policies/search.py); `collect` clips the action that flies
             label, t_carry = v_teacher_act(jax.random.split(k_t, n), obs, env_state, env_params, t_carry)
             use_teacher = jax.random.uniform(k_mix, (n,)) < beta
-            action = jnp.where(use_teacher[:, None], label, dist.sample(k_s, mean, log_std))
+            action = jnp.where(use_teacher[:, None], label, sample_action(k_s, mean, log_std))
             extras = dict(label=label, teacher=use_teacher.astype(jnp.float32))
             if teacher_weight is not None:
                 extras["weight"] = jax.vmap(teacher_weight)(t_carry).astype(jnp.float32)

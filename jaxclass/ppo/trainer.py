@@ -7,7 +7,12 @@ The trainer knows neither the environment nor the network: it takes
     (the observation reached before an auto-reset, to bootstrap truncated episodes);
   - `apply(params, features, mask) -> (mean, log_std, value)` for one observation.
 Stages, each one scan: rollout (env step, `jaxclass.ppo.collect`, shared with the distiller), GAE
-(reverse scan), epochs x minibatches (loss, `jaxclass.ppo.optimizer`).
+(reverse scan), epochs x minibatches (`jaxclass.ppo.losses`, the optimiser below).
+
+The optimiser of every stage: `clipped_adam(lr, max_grad_norm)`, global-norm clipping then Adam (eps
+1e-5), for PPO (`make_optimizer`, with its learning-rate schedule) and for distillation (a constant
+`distill_learning_rate`, `make_distill_optimizer`); one builder, so the two stages' optimiser states
+have one layout. `minibatch_epochs` is the minibatch stage that steps it.
 """
 
 from __future__ import annotations
@@ -18,15 +23,71 @@ from typing import Callable
 import chex
 import jax
 import jax.numpy as jnp
+import optax
 
-from jaxclass.ppo import distribution as dist
-from jaxclass.ppo.batch_apply import batch_apply
 from jaxclass.ppo.collect import EPISODE_KEYS, bootstrap_gae, collect, episode_means, flatten  # noqa: F401
 from jaxclass.ppo.config import PPOConfig
-from jaxclass.ppo.kl_coef import update_kl_coef
-from jaxclass.ppo.loss import Batch, ppo_loss
-from jaxclass.ppo.optimizer import learning_rate, make_optimizer, minibatch_epochs  # noqa: F401
-from jaxclass.ppo.sharding import local_key, pmean
+from jaxclass.ppo.losses import Batch, batch_apply, gaussian_log_prob, ppo_loss, sample_action, update_kl_coef
+from jaxclass.ppo.sharding import local_key, pmean, pmean_flat
+
+def clipped_adam(learning_rate, max_grad_norm: float) -> optax.GradientTransformation:
+    """Global-norm clipping at `max_grad_norm`, then Adam at `learning_rate` (a float or a schedule)."""
+    return optax.chain(optax.clip_by_global_norm(max_grad_norm), optax.adam(learning_rate, eps=1e-5))
+
+
+def learning_rate(config):
+    """The PPO learning rate: a float, or a schedule over optimiser steps (minibatches) that goes from
+    `learning_rate` to `lr_end_factor * learning_rate` over all PPO phases (`PPOConfig.ppo_updates`
+    updates of `num_epochs * num_minibatches` steps each) and stays there. A distillation stage
+    before PPO has its own optimiser and does not count."""
+    lr0, steps = config.learning_rate, config.ppo_updates * config.num_epochs * config.num_minibatches
+    if config.lr_schedule == "linear":
+        return optax.linear_schedule(lr0, lr0 * config.lr_end_factor, steps)
+    if config.lr_schedule == "cosine":
+        return optax.cosine_decay_schedule(lr0, steps, alpha=config.lr_end_factor)
+    return lr0
+
+
+def make_optimizer(config) -> optax.GradientTransformation:
+    """PPO's optimiser (a constant learning rate keeps the state of earlier releases, so their
+    checkpoints resume)."""
+    return clipped_adam(learning_rate(config), config.max_grad_norm)
+
+
+def make_distill_optimizer(config, distill) -> optax.GradientTransformation:
+    """The distillation stage's optimiser: the same, at the constant `distill.learning_rate`."""
+    return clipped_adam(distill.learning_rate, config.max_grad_norm)
+
+
+def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer, config,
+                     axis_name: str | None = None, num_shards: int = 1):
+    """`config.num_epochs` passes over `batch` (leading axis num_envs * rollout_steps), each in
+    `num_minibatches` shuffled minibatches of `minibatch_size`: gradient of `loss_fn(params,
+    minibatch) -> (loss, aux)`, optimiser step. Returns ((params, opt_state), aux stacked
+    (epochs, minibatches)) with the gradient's global norm added to aux.
+
+    Data-parallel (`axis_name`, `num_shards` devices): `batch` is this device's share, each
+    minibatch takes `minibatch_size / num_shards` of it, and the gradient is averaged over the
+    devices before the (identical) optimiser step."""
+    nb, mb = config.num_minibatches, config.minibatch_size // num_shards
+    num_samples = config.steps_per_update // num_shards
+
+    def epoch(carry, k):
+        idx = jax.random.permutation(k, num_samples)[: nb * mb].reshape(nb, mb)
+
+        def minibatch(carry, i):
+            params, opt_state = carry
+            b = jax.tree_util.tree_map(lambda x: x[i], batch)
+            grads, aux = jax.grad(loss_fn, has_aux=True)(params, b)
+            grads = pmean_flat(grads, axis_name)
+            updates, opt_state = optimizer.update(grads, opt_state, params)
+            aux["grad_norm"] = jnp.sqrt(sum(jnp.sum(jnp.square(g)) for g in jax.tree_util.tree_leaves(grads)))
+            return (optax.apply_updates(params, updates), opt_state), aux
+
+        return jax.lax.scan(minibatch, carry, idx)
+
+    return jax.lax.scan(epoch, (params, opt_state), jax.random.split(key, config.num_epochs))
+
 
 @chex.dataclass
 class TrainState:
@@ -88,8 +149,8 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
                           update=jnp.int32(update), env_steps=jnp.int32(env_steps))
 
     def act(k_act, obs, env_state, mean, log_std, carry):  # PPO: a sample of the policy's Gaussian
-        action = dist.sample(k_act[0], mean, log_std)
-        return action, dict(action=action, log_prob=dist.log_prob(action, mean, log_std), mean=mean,
+        action = sample_action(k_act[0], mean, log_std)
+        return action, dict(action=action, log_prob=gaussian_log_prob(action, mean, log_std), mean=mean,
                             log_std=log_std), carry
 
     def rollout(ts: TrainState):

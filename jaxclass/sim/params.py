@@ -173,6 +173,10 @@ class EnvParams:
         check_float(self, "cnn_temperature", 0.0, 1000.0, open_lo=True)
         check_float(self, "camera_blur_px", 0.0, 100.0)
         check_float(self, "sensor_noise", 0.0, 100.0)
+        self._check_kinds()
+
+    def _check_kinds(self) -> None:
+        """Strings, choices, nested settings, flags, and the checks across fields."""
         if not isinstance(self.cnn_weights, str):
             raise ValueError(f"EnvParams.cnn_weights must be a path string ('' for the shipped weights), "
                              f"got {self.cnn_weights!r}")

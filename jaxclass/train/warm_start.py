@@ -31,16 +31,11 @@ def check_init_from(network_config) -> None:
                          f"or a run folder holding {files.POLICY_FILE}, got {name!r}")
 
 
-def warm_started(net_init, network_config):
-    """`net_init` with the target encoder, pooling and heads of the policy
-    `network_config.init_from` (its seed `init_seed`) copied in: the attention network then starts
-    as that policy (fine-tuning), the team network as independent copies of it
-    (`jaxclass.nets.attention_team_policy`)."""
-    name = getattr(network_config, "init_from", "")
-    if not name:
-        return net_init
+def _source(network_config) -> tuple[dict, str, str, tuple]:
+    """(parameters of the chosen seed, network, how to name it, the groups copied) of `init_from`."""
     from jaxclass.policies.networks import load_shipped
 
+    name = network_config.init_from
     if Path(name).is_dir():  # a run folder of python -m jaxclass.train: its final policy
         trained, what = load_policy(Path(name) / files.POLICY_FILE), f"run folder {name}"
     else:
@@ -52,10 +47,20 @@ def warm_started(net_init, network_config):
     if network_config.init_seed >= seeds:
         raise ValueError(f"network_config.init_seed must be in [0, {seeds - 1}] for {what}, got {network_config.init_seed}")
     base = jax.tree_util.tree_map(lambda x: jnp.asarray(x[network_config.init_seed]), trained.params)
-
     copied = ("sab", "pma", "heads", "mates") if nets.takes_team(trained.network) else ("sab", "pma", "heads")
     if "mlp" in base:  # a policy with residual layers (AttentionConfig.mlp_layers) brings them along
         copied += ("mlp",)
+    return base, trained.network, what, copied
+
+
+def warm_started(net_init, network_config):
+    """`net_init` with the target encoder, pooling and heads of the policy
+    `network_config.init_from` (its seed `init_seed`) copied in: the attention network then starts
+    as that policy (fine-tuning), the team network as independent copies of it
+    (`jaxclass.nets.attention_team_policy`)."""
+    if not getattr(network_config, "init_from", ""):
+        return net_init
+    base, network, what, copied = _source(network_config)
 
     def init(key, obs_dim):
         params = net_init(key, obs_dim)
@@ -66,7 +71,7 @@ def warm_started(net_init, network_config):
             raise ValueError(f"network_config.init_from: {what} has {len(base['mlp'])} residual layers "
                              f"(AttentionConfig.mlp_layers); give this network as many (--net mlp_layers=...)")
         loaded = {k: base[k] for k in copied}
-        if trained.network == "attention":
+        if network == "attention":
             loaded["sab"] = with_new_inputs(loaded["sab"], params["sab"]["q"]["w"].shape[0], what)
         shapes = lambda tree: jax.tree_util.tree_map(jnp.shape, tree)
         if shapes({k: params[k] for k in copied}) != shapes(loaded):
