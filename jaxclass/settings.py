@@ -17,6 +17,8 @@ import json
 def to_dict(obj) -> dict:
     """Every field of a (nested) settings dataclass; tuples become lists."""
     def conv(v):
+        if getattr(type(v), "flat_settings", False):  # e.g. EnvParams: its own flat record (its to_dict)
+            return v.to_dict()
         if dataclasses.is_dataclass(v) and not isinstance(v, type):
             return {f.name: conv(getattr(v, f.name)) for f in dataclasses.fields(v)}
         if isinstance(v, (tuple, list)):
@@ -34,6 +36,8 @@ def from_dict(cls, data, where: str | None = None):
     where = where or cls.__name__
     if isinstance(data, cls):
         return data
+    if getattr(cls, "flat_settings", False):  # e.g. EnvParams: its groups by flat field names
+        return cls.from_dict(data, where)
     if not isinstance(data, dict):
         raise ValueError(f"{where} must be a JSON object of {cls.__name__} fields, got {data!r}")
     fields = {f.name: f for f in dataclasses.fields(cls)}
@@ -94,6 +98,13 @@ def assign(obj, text: str, flag: str):
 
 def _assign(obj, path, raw, flag, where):
     names = [f.name for f in dataclasses.fields(obj)]
+    flat = getattr(obj, "FLAT_GROUP", None) if getattr(type(obj), "flat_settings", False) else None
+    if flat and path[0] in flat:  # a flat name (`--env focal_px=500`) is its group's field (`camera.focal_px`)
+        group = flat[path[0]]
+        return dataclasses.replace(obj, **{group: _assign(getattr(obj, group), path, raw, flag, where)})
+    if flat and path[0] not in names:
+        raise ValueError(f"{flag}: {where} has no field {path[0]!r}; known: {', '.join(flat)} (or GROUP.FIELD of the "
+                         f"groups {', '.join(names)})")
     if path[0] not in names:
         raise ValueError(f"{flag}: {where} has no field {path[0]!r}; known: {', '.join(names)}")
     current = getattr(obj, path[0])

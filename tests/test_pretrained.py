@@ -1,6 +1,5 @@
 """Shipped policies: files round-trip, mismatches fail loudly, and each still does its job."""
 
-import dataclasses
 import json
 
 import jax
@@ -126,7 +125,7 @@ def test_a_cards_operating_point_is_set_on_top_of_the_training_environment(monke
         point = pretrained.card(name).get("operating_point", {})
         recorded = load_policy(pretrained.policy_path(name)).env
         loaded = load_shipped(name).env
-        for field in {f.name for f in dataclasses.fields(EnvParams)} - {"randomize_beliefs"}:
+        for field in set(EnvParams.FLAT_GROUP) - {"randomize_beliefs"}:
             want = point.get(field, getattr(recorded, field)) if recorded is not None else None
             assert recorded is None or getattr(loaded, field) == want, (name, field)
     assert load_shipped("attention_cnn").env.fusion_info_power == 9.0  # the shipped one's (trained with 4)

@@ -152,15 +152,37 @@ def test_train_config_errors():
 
 
 def test_every_env_field_is_settable_from_text():
-    """Each top-level EnvParams field can be written back as FIELD=VALUE text (what --env takes)."""
+    """Each EnvParams field can be written back as FIELD=VALUE text (what --env takes), by its flat name and as
+    GROUP.FIELD, and both land on the same group."""
     env = EnvParams()
-    for f in dataclasses.fields(env):
-        v = getattr(env, f.name)
-        if dataclasses.is_dataclass(v) or f.name in ("min_targets", "max_targets"):
+    for name, group in EnvParams.FLAT_GROUP.items():
+        v = getattr(env, name)
+        if dataclasses.is_dataclass(v) or name in ("min_targets", "max_targets"):
             continue
         text = str(v).lower() if isinstance(v, bool) else repr(v) if isinstance(v, float) and not math.isfinite(v) \
             else str(v)
-        assert getattr(settings.assign(env, f"{f.name}={text}", "--env"), f.name) == v, f.name
+        assert getattr(settings.assign(env, f"{name}={text}", "--env"), name) == v, name
+        assert getattr(getattr(settings.assign(env, f"{group}.{name}={text}", "--env"), group), name) == v, name
+
+
+def test_env_params_groups_and_flat_names_are_one_setting():
+    """EnvParams holds at most 12 groups; a field set by its flat name, by its group, from a flat record (every
+    file written before the groups) or from one of groups gives equal settings, equal hashes (one compilation)
+    and the same flat record."""
+    from jaxclass.sim.param_groups import GROUPS, CameraParams
+
+    assert len(dataclasses.fields(EnvParams)) == len(GROUPS) <= 12
+    a = EnvParams(focal_px=500.0, num_drones=2, dynamics="social_forces")
+    b = EnvParams(camera=CameraParams(focal_px=500.0)).replace(num_drones=2, dynamics="social_forces")
+    c = EnvParams.from_dict(a.to_dict())
+    d = EnvParams.from_dict({"camera": {"focal_px": 500.0}, "team": {"num_drones": 2}, "world": {"dynamics": "social_forces"}})
+    assert a == b == c == d and len({hash(x) for x in (a, b, c, d)}) == 1
+    assert list(a.to_dict()) == list(EnvParams().to_dict()) and len(a.to_dict()) == len(EnvParams.FLAT_GROUP)
+    assert a.camera.focal_px == a.focal_px == 500.0 and a.team.num_drones == 2
+    with pytest.raises(TypeError, match="unknown field"):
+        EnvParams(focal=1.0)
+    with pytest.raises(ValueError, match="EnvParams.focal_px must be finite"):
+        EnvParams(camera=CameraParams(focal_px=-1.0))
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))

@@ -11,6 +11,7 @@ import argparse
 import sys
 
 from jaxclass.files import WriteError, write_error
+from jaxclass.ppo import Phase
 from jaxclass.sim import observation_model
 from jaxclass.sim.params import DRONE_MODELS
 
@@ -58,3 +59,26 @@ def add_episode_arguments(ap: argparse.ArgumentParser, dynamics_help: str, env_h
 def check_drones(drones: int | None) -> None:
     if drones is not None and drones < 1:
         raise UsageError(f"--drones must be >= 1, got {drones}")
+
+
+def parse_phases(text: str) -> tuple:
+    """`--phases STEPS:MIN:MAX,...` as PPO phases (argparse's type error naming the bad one)."""
+    phases = []
+    for part in text.split(","):
+        bits = part.split(":")
+        if len(bits) != 3:
+            raise argparse.ArgumentTypeError(f"phase {part!r} must be STEPS:MIN_TARGETS:MAX_TARGETS")
+        try:
+            phases.append(Phase(*(int(float(b)) for b in bits)))
+        except ValueError as err:
+            raise argparse.ArgumentTypeError(str(err))
+    return tuple(phases)
+
+
+def parse_bool(text: str) -> bool:
+    """true/false, yes/no, on/off, 1/0."""
+    if text.lower() in ("1", "true", "yes", "on"):
+        return True
+    if text.lower() in ("0", "false", "no", "off"):
+        return False
+    raise argparse.ArgumentTypeError(f"expected true or false, got {text!r}")

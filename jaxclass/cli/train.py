@@ -20,10 +20,10 @@ import jax
 
 from jaxclass import settings
 from jaxclass.cli import host_heap
-from jaxclass.cli.arguments import ArgumentParser
+from jaxclass.cli.arguments import ArgumentParser, parse_bool, parse_phases
 from jaxclass.files import WriteError, write_error
 from jaxclass.train.teacher import teacher_policy
-from jaxclass.ppo import Phase, checkpoint
+from jaxclass.ppo import checkpoint
 from jaxclass.ppo.trainer import check_shards
 from jaxclass.sim import EnvParams
 from jaxclass.sim.classifier import check_observation_files
@@ -36,27 +36,6 @@ from jaxclass.train.config import FLAT_NAMES, PRESETS, NetworkSettings, TrainCon
 
 DESCRIPTION = ("Train a viewpoint policy with PPO: `python -m jaxclass.train [--preset default|distill|ppo|paper] "
                "[flags]`.")
-
-
-def _parse_phases(text: str) -> tuple:
-    phases = []
-    for part in text.split(","):
-        bits = part.split(":")
-        if len(bits) != 3:
-            raise argparse.ArgumentTypeError(f"phase {part!r} must be STEPS:MIN_TARGETS:MAX_TARGETS")
-        try:
-            phases.append(Phase(*(int(float(b)) for b in bits)))
-        except ValueError as err:
-            raise argparse.ArgumentTypeError(str(err))
-    return tuple(phases)
-
-
-def _parse_bool(text: str) -> bool:
-    if text.lower() in ("1", "true", "yes", "on"):
-        return True
-    if text.lower() in ("0", "false", "no", "off"):
-        return False
-    raise argparse.ArgumentTypeError(f"expected true or false, got {text!r}")
 
 
 class _Help(argparse.HelpFormatter):
@@ -76,8 +55,8 @@ def make_parser() -> argparse.ArgumentParser:
                                                 "\"network\": {\"name\": ..., \"config\": {...}}, \"distill\": {...}, "
                                                 "\"run\": {...}} (a config.json; the earlier flat format too)")
     ap.add_argument("--env", action="append", default=[], metavar="FIELD=VALUE",
-                    help="set an EnvParams field, e.g. dynamics=social_forces, pose_library=lib.npz, social.v0=3 "
-                         "(repeatable; target counts come from --phases)")
+                    help="set an EnvParams field by its name or GROUP.FIELD, e.g. dynamics=social_forces, "
+                         "camera.focal_px=500, social.v0=3 (repeatable; target counts come from --phases)")
     ap.add_argument("--net", action="append", default=[], metavar="FIELD=VALUE",
                     help="set a field of the network's config, e.g. num_heads=8 (repeatable)")
     ap.add_argument("--out", type=Path, help="run folder (default runs/<preset>-<time>, a new folder); one that "
@@ -111,12 +90,12 @@ def make_parser() -> argparse.ArgumentParser:
     for name, f in _flag_fields():
         flag, where = "--" + name.replace("_", "-"), "TrainConfig.{}.{}".format(*FLAT_NAMES[name])
         if name == "phases":
-            fields.add_argument(flag, type=_parse_phases, help=f"STEPS:MIN:MAX[,STEPS:MIN:MAX...] ({where})")
+            fields.add_argument(flag, type=parse_phases, help=f"STEPS:MIN:MAX[,STEPS:MIN:MAX...] ({where})")
         elif name == "teacher_setting":
             fields.add_argument(flag, action="append", metavar="FIELD=VALUE",
                                 help=f"a setting of --teacher search, e.g. samples=8 (repeatable; {where})")
         elif f.type in ("bool", bool):
-            fields.add_argument(flag, type=_parse_bool, metavar="true|false", help=where)
+            fields.add_argument(flag, type=parse_bool, metavar="true|false", help=where)
         elif f.type in ("int", int):
             fields.add_argument(flag, type=int, help=where)
         elif f.type in ("float", float):
@@ -132,7 +111,10 @@ def _flag_fields():
     default, out = TrainConfig(), []
     for name, (branch, field) in FLAT_NAMES.items():
         if name != "network_config":
-            out.append((name, {f.name: f for f in dataclasses.fields(getattr(default, branch))}[field]))
+            owner = getattr(default, branch)
+            if getattr(owner, "flat_settings", False):  # EnvParams: the field is its group's
+                owner = getattr(owner, owner.FLAT_GROUP[field])
+            out.append((name, {f.name: f for f in dataclasses.fields(owner)}[field]))
     return out
 
 

@@ -161,7 +161,7 @@ def operating_env(name: str, env: EnvParams | None, directory=None) -> EnvParams
     point = pretrained.card(name, pretrained.HERE if directory is None else directory).get("operating_point")
     if not point or env is None:
         return env
-    if not isinstance(point, dict) or set(point) - {f.name for f in dataclasses.fields(EnvParams)}:
+    if not isinstance(point, dict) or set(point) - set(EnvParams.FLAT_GROUP):
         raise files.ArtifactError(f"shipped policy {name!r}: its card's operating_point must map EnvParams fields to "
                                   f"values, got {point!r}")
     try:

@@ -1,4 +1,4 @@
-"""Static settings of the simulator: one frozen, hashable dataclass with the paper's defaults.
+"""Static settings of the simulator: one frozen, hashable dataclass in groups, with the paper's defaults.
 
 `EnvParams` is passed to `reset`/`step` as a static argument, so every distinct value compiles
 once. Numbers quoted from the paper (§V-A, §V-B, §V-C) are marked; the others are choices that
@@ -18,6 +18,9 @@ from jaxclass.features import FEATURE_SETS
 from jaxclass.validate import check_choice, check_float, check_int
 from jaxclass.sim import observation_model
 from jaxclass.sim.goal_walkers import GoalWalkerParams
+from jaxclass.sim.param_groups import (FLAT_NAMES, GROUPS, BeliefParams, CameraParams, ClassifierParams, DroneParams,
+                                       EpisodeParams, ObservationParams, PerceptionParams, RewardParams, TeamParams,
+                                       WorldParams)
 from jaxclass.sim.social_forces import SocialForceParams
 
 DRONE_MODELS = ("first_order", "quadrotor")
@@ -26,107 +29,67 @@ FUSIONS = ("conflation", "novel_view")  # jaxclass.sim.fusion
 FUSION_POOLS = ("product", "mean", "best")  # jaxclass.sim.fusion.pool
 
 
-@dataclasses.dataclass(frozen=True)
+# the flat fields in the order files record them (to_dict): the order of the fields before the groups
+FIELD_ORDER = ('max_targets', 'min_targets', 'num_classes', 'dt', 'max_steps', 'b_max', 'w_J', 'w_l', 'w_H', 'w_t',
+               'w_a', 'arena_size', 'target_radius', 'target_height', 'target_speed_mean', 'target_speed_std',
+               'target_speed_max', 'static_fraction', 'physics_substeps', 'separation_iters', 'dynamics',
+               'goal_radius', 'social', 'walkers', 'v_max', 'yaw_rate_max', 'drone_altitude', 'camera_pitch',
+               'drone_model', 'quad', 'mpc', 'focal_px', 'image_width', 'image_height', 'near_m', 'min_area_px',
+               'area_ref_px', 'skew_gain', 'p_max', 'outside_penalty', 'error_rate', 'pose_library',
+               'observation_model', 'crop_px', 'camera_blur_px', 'sensor_noise', 'cnn_weights', 'cnn_max_reads',
+               'cnn_calibrated', 'cnn_reading', 'cnn_temperature', 'fusion', 'fusion_angle', 'fusion_log_distance',
+               'fusion_pool', 'fusion_info_power', 'min_views', 'num_drones', 'drone_separation',
+               'randomize_beliefs', 'obs_pos_scale', 'obs_vel_scale', 'features')
+
+
+@dataclasses.dataclass(frozen=True, init=False)
 class EnvParams:
-    """Settings of one simulated perception environment (units: m, s, rad, px)."""
+    """Settings of one simulated perception environment (units: m, s, rad, px), in groups
+    (`jaxclass.sim.param_groups`); every field is also read, set and saved by its flat name."""
 
-    # --- episode -------------------------------------------------------------------------------
-    max_targets: int = 12  # padding size of every per-target array
-    min_targets: int = 1  # target count per episode ~ U{min_targets..max_targets}
-    num_classes: int = 2  # paper §V-B: red / blue
-    dt: float = 0.25  # s, tau_h (paper §V-B)
-    max_steps: int = 400  # 100 s at dt = 0.25 s (paper §V-B)
-    b_max: float = 0.95  # classification threshold on max(belief) (paper §V-B)
+    flat_settings = True  # jaxclass.settings saves, loads and assigns it by flat names (to_dict, from_dict)
+    FLAT_GROUP = FLAT_NAMES  # flat field name -> its group
 
-    # --- reward weights, paper eq. (5) and §V-B ------------------------------------------------
-    w_J: float = 100.0  # all targets classified
-    w_l: float = 5.0  # per newly classified target
-    w_H: float = 1.0  # per unit of normalised-entropy decrease
-    w_t: float = 0.3  # time penalty per step
-    w_a: float = 0.01  # per m + rad of commanded displacement
+    # every field lives in one group (jaxclass.sim.param_groups) and is read by its flat name too
+    episode: EpisodeParams = EpisodeParams()
+    reward: RewardParams = RewardParams()
+    world: WorldParams = WorldParams()
+    drone: DroneParams = DroneParams()
+    camera: CameraParams = CameraParams()
+    classifier: ClassifierParams = ClassifierParams()
+    perception: PerceptionParams = PerceptionParams()
+    belief: BeliefParams = BeliefParams()
+    team: TeamParams = TeamParams()
+    observation: ObservationParams = ObservationParams()
 
-    # --- world ---------------------------------------------------------------------------------
-    arena_size: float = 50.0  # m, square arena [0, L] x [0, L] with walls
-    target_radius: float = 0.6  # m
-    target_height: float = 1.8  # m
-    target_speed_mean: float = 1.0  # m/s, per-axis speed is drawn around this ...
-    target_speed_std: float = 0.3  # m/s
-    target_speed_max: float = 1.5  # m/s, ... and clipped here (paper §V-B)
-    static_fraction: float = 0.2  # probability that a target is static (paper §V-C)
-    physics_substeps: int = 2  # collision substeps per dt (no tunnelling, see docs/api.md)
-    separation_iters: int = 1  # Jacobi passes that push overlapping targets apart
-    dynamics: str = "constant_velocity"  # or "social_forces" / "goal_walkers": walkers to random goals (docs/dynamics.md)
-    goal_radius: float = 0.5  # m, a walker within this distance of its goal gets a new one (both walker models)
-    social: SocialForceParams = SocialForceParams()
-    walkers: GoalWalkerParams = GoalWalkerParams()
+    def __init__(self, **settings_given) -> None:
+        """Groups by name (`camera=CameraParams(...)`) and fields by their flat names (`focal_px=500`, set
+        on top of the groups); then every field is checked."""
+        groups = {}
+        for name, cls in GROUPS.items():
+            given = settings_given.pop(name, None)
+            if given is not None and not isinstance(given, cls):
+                raise ValueError(f"EnvParams.{name} must be a {cls.__name__}, got {given!r}")
+            groups[name] = cls() if given is None else given
+        unknown = sorted(set(settings_given) - set(FLAT_NAMES))
+        if unknown:
+            raise TypeError(f"EnvParams got unknown field(s) {unknown}; known: groups {sorted(GROUPS)} and the fields "
+                            f"{sorted(FLAT_NAMES)}")
+        changes = {}
+        for name, value in settings_given.items():
+            changes.setdefault(FLAT_NAMES[name], {})[name] = value
+        for name, fields in changes.items():
+            groups[name] = dataclasses.replace(groups[name], **fields)
+        for name, group in groups.items():
+            object.__setattr__(self, name, group)
+        self.__post_init__()
 
-    # --- drone ---------------------------------------------------------------------------------
-    v_max: float = 2.0  # m/s per horizontal axis (paper §V-B)
-    yaw_rate_max: float = math.radians(60.0)  # rad/s (paper §V-B)
-    drone_altitude: float = 4.0  # m, camera height above the ground
-    camera_pitch: float = math.radians(35.0)  # rad, downward tilt of the optical axis
-
-    drone_model: str = "first_order"  # or "quadrotor": the MPC flies the quadrotor model (paper §IV-C)
-    quad: QuadrotorParams = QuadrotorParams()  # quadrotor model (drone_model="quadrotor")
-    mpc: MPCParams = MPCParams()  # its MPC; dt / quad.tau_l control steps per policy step
-
-    # --- camera and black-box classifier model (paper §V-A) -----------------------------------
-    focal_px: float = 400.0  # px
-    image_width: int = 640  # px
-    image_height: int = 480  # px
-    near_m: float = 0.1  # m, points closer to the image plane are not projected
-    min_area_px: float = 2000.0  # px^2, smaller trapezoids are not detected (paper §VII-A: B_a)
-    area_ref_px: float = 40000.0  # px^2, area at which evidence saturates (~3 m frontal)
-    skew_gain: float = 1.0  # exp(-skew_gain * skew) on the evidence
-    p_max: float = 0.8  # true-class probability of a perfect view
-    outside_penalty: float = 0.1  # evidence factor when the trapezoid leaves the image
-    error_rate: float = 0.05  # probability that a detection points to a wrong class
-    pose_library: str = ""  # path of a pose-library .npz: if set, readings come from it (paper §VII-A)
-    # "synthetic": the trapezoid model above; "cnn": a CNN reads each target's digit from the
-    # camera's rendered crop (jaxclass.perception, docs/perception.md; classes = digits 0..C-1)
-    observation_model: str = "synthetic"
-    crop_px: int = 16  # px, side of the crop the CNN reads
-    camera_blur_px: float = 1.5  # px, Gaussian blur of the camera at its own resolution
-    sensor_noise: float = 0.5  # std of the sensor noise per image pixel (ink contrast = 1)
-    cnn_weights: str = ""  # path of the CNN's weights (.npz); "" = the shipped ones
-    cnn_max_reads: int = 8  # targets read per step, the nearest detectable ones (a cap on the CNN's work)
-    # the CNN's softmax temperature: its weights' fitted calibration (CNNConfig.temperature, fitted on
-    # a validation split; docs/perception.md) unless cnn_calibrated=False (the raw scores, as the
-    # paper reads its detector), times cnn_temperature (an extra hand-set factor, 1 = none)
-    cnn_calibrated: bool = True
-    # what a CNN reading puts on each digit: "top" (the paper's rule: the top score on its digit, the
-    # rest spread evenly) or "softmax" (the CNN's own scores over the digits; jaxclass.perception.reading)
-    cnn_reading: str = "top"
-    cnn_temperature: float = 1.0
-
-    # --- belief fusion (jaxclass.sim.fusion) ---------------------------------------------------
-    # "conflation": every reading counts fully (paper eq. 2); "novel_view": a reading counts by how
-    # far the view of its target moved since that target's last fused reading (weighted conflation)
-    fusion: str = "conflation"
-    fusion_angle: float = math.radians(30.0)  # rad of bearing around a target that make one new view
-    fusion_log_distance: float = math.log(2.0)  # change of log distance that makes one new view
-    # how the weighted readings of a target combine: "product" (conflation, paper eq. 2: evidence adds
-    # up), "mean" (information-weighted geometric mean: never more certain than the readings on
-    # average) or "best" (the most informative reading); the two last for detectors whose errors repeat
-    fusion_pool: str = "product"
-    fusion_info_power: float = 1.0  # "mean" / "best": a reading weighs w * I ** power, I its information
-    # distinct views (summed novelty, jaxclass.sim.fusion.view_novelty) a target needs before its
-    # belief may classify it; 1 = the paper's rule (its first reading may)
-    min_views: float = 1.0
-
-    # --- a team of drones (jaxclass.sim.team; issue 25) -----------------------------------------
-    num_drones: int = 1  # drones sharing one team belief per target; 1 = the paper's single drone
-    drone_separation: float = 2.0  # m, least horizontal distance kept between two drones
-
-    # --- domain randomisation on reset (paper §V-C) -------------------------------------------
-    randomize_beliefs: bool = False  # random initial beliefs below b_max (for training)
-
-    # --- observation scaling -------------------------------------------------------------------
-    obs_pos_scale: float = 10.0  # m, relative positions are divided by this
-    obs_vel_scale: float = 2.0  # m/s, relative velocities are divided by this
-    # which columns a target's row has (jaxclass.features): "paper" (the paper's 9, body frame) or
-    # "arena" (those and 6 more: the target's and the drone's place in the arena, the drone's yaw)
-    features: str = "paper"
+    def __getattr__(self, name: str):
+        """A field by its flat name (`params.focal_px` is `params.camera.focal_px`)."""
+        group = FLAT_NAMES.get(name)
+        if group is None:
+            raise AttributeError(f"EnvParams has no field {name!r}")
+        return getattr(object.__getattribute__(self, group), name)
 
     def __post_init__(self) -> None:
         check_int(self, "max_targets", 1, 1000)
@@ -256,23 +219,38 @@ class EnvParams:
         return FEATURE_SETS[self.features]
 
     def replace(self, **changes) -> "EnvParams":
-        """A copy with some fields changed (validated again)."""
-        return dataclasses.replace(self, **changes)
+        """A copy with some fields (flat names) or groups changed (validated again)."""
+        return EnvParams(**{name: getattr(self, name) for name in GROUPS}, **changes)
 
     def to_dict(self) -> dict:
-        """Every field, nested settings included, ready for JSON (`from_dict` rebuilds it)."""
-        return settings.to_dict(self)
+        """Every field by its flat name in `FIELD_ORDER`, nested settings included, ready for JSON (the
+        format files have always recorded; `from_dict` rebuilds it)."""
+        return {name: settings.to_dict(v) if dataclasses.is_dataclass(v := getattr(self, name)) else v
+                for name in FIELD_ORDER}
 
     @classmethod
-    def from_dict(cls, data) -> "EnvParams":
-        """EnvParams from a `to_dict` result; absent fields keep their defaults, unknown ones raise."""
-        return settings.from_dict(cls, data)
+    def from_dict(cls, data, where: str = "EnvParams") -> "EnvParams":
+        """EnvParams from a `to_dict` result (flat names), or groups by name (JSON objects of their fields);
+        absent fields keep their defaults, unknown ones raise naming the known ones."""
+        if isinstance(data, cls):
+            return data
+        if not isinstance(data, dict):
+            raise ValueError(f"{where} must be a JSON object of EnvParams fields, got {data!r}")
+        unknown = sorted(set(data) - set(FLAT_NAMES) - set(GROUPS))
+        if unknown:
+            raise ValueError(f"unknown {where} field(s) {unknown}; known: {sorted(FLAT_NAMES)} (or the groups "
+                             f"{sorted(GROUPS)})")
+        kwargs = {}
+        for name, value in data.items():
+            cls_ = GROUPS.get(name) or type(getattr(EnvParams(), name))
+            kwargs[name] = (settings.from_dict(cls_, value, f"{where}.{name}")
+                            if name in GROUPS or dataclasses.is_dataclass(cls_) else value)
+        return cls(**kwargs)
 
     def changed_fields(self) -> dict:
-        """{field: value} of the top-level fields that differ from the defaults (for logs)."""
+        """{field: value} of the fields (flat names) that differ from the defaults (for logs)."""
         default = EnvParams()
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
-                if getattr(self, f.name) != getattr(default, f.name)}
+        return {name: getattr(self, name) for name in FIELD_ORDER if getattr(self, name) != getattr(default, name)}
 
 
 # EnvParams is a pytree with no leaves: its value lives in the tree structure, so `jax.jit`
