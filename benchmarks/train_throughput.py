@@ -72,11 +72,11 @@ def split(config, targets: int, repeats: int = 2) -> dict:
     """Seconds of env / inference / update in one update of the same config (diagnosis only)."""
     import jax
 
-    from jaxclass import nets, train
+    from jaxclass import nets
     from jaxclass.ppo import make_trainer
     from jaxclass.sim import reset, step_batch
 
-    env_params = train.env_params_for(config, config.ppo.phases[0])
+    env_params = config.env_for(config.ppo.phases[0])
     net = nets.make(config.network.name, config.network.config)  # the Network, as jaxclass.train passes it (its batched form)
     tr = make_trainer(config.ppo, env_params, reset, net, net.init, env_params.obs_dim, step_batch=step_batch)
     ts = jax.jit(tr.init)(jax.random.PRNGKey(0))

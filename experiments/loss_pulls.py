@@ -34,7 +34,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from label_noise import build, labels, live_states  # noqa: E402
 
-from jaxclass.policies.search import TEACHER_PERTURB_SHAPE  # noqa: E402
+from jaxclass.compat import TEACHER_PERTURB_SHAPE  # noqa: E402
 from jaxclass.ppo.losses import batch_apply  # noqa: E402
 from jaxclass.ppo.distill import distill_loss  # noqa: E402
 from jaxclass.sim import EnvParams, observe  # noqa: E402

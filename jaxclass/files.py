@@ -139,8 +139,26 @@ def _open(path: Path) -> tuple[dict, dict]:
     return header, arrays
 
 
+def has_header(path: str | os.PathLike) -> bool:
+    """Whether the `.npz` at `path` carries this format's header (a file of the earlier shipped
+    format, `jaxclass.compat`, has none); ArtifactError where it is not a readable `.npz`."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return META in data.files
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
+        raise ArtifactError(f"{path}: not a readable shipped policy (truncated or corrupted?): {type(err).__name__}") \
+            from None
+
+
 def read_meta(path: str | os.PathLike) -> dict:
     return _open(Path(path))[0]["meta"]
+
+
+def read_stored(path: str | os.PathLike) -> tuple[dict, dict]:
+    """(meta, stored arrays) of a `save_tree` file, read once: `load_tree(path, template, stored=...)`
+    fits the arrays to a template built from the meta without reading the file again."""
+    header, arrays = _open(Path(path))
+    return header["meta"], {"header": header, "arrays": arrays}
 
 
 def _without_fields(structure: str, node: str, fields: tuple[str, ...]) -> str:
@@ -153,15 +171,17 @@ def _without_fields(structure: str, node: str, fields: tuple[str, ...]) -> str:
     return re.sub(re.escape(node) + r"\[\(([^()]*)\)\], \[(?:\*, )*\*\]\)", drop, structure)
 
 
-def load_tree(path: str | os.PathLike, template, leading_axis: bool = False, added: dict | None = None):
+def load_tree(path: str | os.PathLike, template, leading_axis: bool = False, added: dict | None = None,
+              stored: dict | None = None):
     """(tree, meta) of a `save_tree` file with `template`'s structure and leaf shapes (with
     `leading_axis`, every leaf has one more leading axis, e.g. training seeds, of any length).
 
     `added` {dataclass name: field names}: fields added to a dataclass of all-leaf children since
     older files were written; a file without them loads, and those leaves keep the template's
-    values (`jaxclass.sim.state.ADDED_FIELDS`: old training checkpoints still resume)."""
+    values (`jaxclass.compat.ADDED_FIELDS`: old training checkpoints still resume). `stored`: what
+    `read_stored(path)` returned (the file is not read again)."""
     path = Path(path)
-    header, arrays = _open(path)
+    header, arrays = _open(path) if stored is None else (stored["header"], stored["arrays"])
     flat, treedef = jax.tree_util.tree_flatten_with_path(template)
     leaves_t = [leaf for _, leaf in flat]
     old = str(treedef)
@@ -177,8 +197,8 @@ def load_tree(path: str | os.PathLike, template, leading_axis: bool = False, add
                             f"{len(arrays)} arrays for {len(leaves_t)} leaves)")
     leaves, j = [], 0
     for i, t in enumerate(leaves_t):
-        if fresh[i]:
-            leaves.append(np.asarray(t))
+        if fresh[i]:  # an added field: the template's value, zeros (the reset value) where it is abstract
+            leaves.append(np.zeros(t.shape, t.dtype) if isinstance(t, jax.ShapeDtypeStruct) else np.asarray(t))
             continue
         a = arrays[f"{j:04d}"]
         j += 1

@@ -137,7 +137,7 @@ def build_state():
 FILE_SECONDS = {
     "test_env.py": 94, "test_distill.py": 85, "test_mpc.py": 75, "test_team_policy.py": 75, "test_nets.py": 73,
     "test_evaluate.py": 70, "test_label_noise.py": 20, "test_loss_pulls.py": 40, "test_weight_average.py": 42,
-    "test_ensemble_probe.py": 20,
+    "test_ensemble_probe.py": 20, "test_compat.py": 20,
     "test_value_grad.py": 20, "test_launch.py": 3, "test_host_heap.py": 9,
     "test_last_chunk.py": 30, "test_arena_features.py": 30, "test_attention_mlp.py": 25, "test_perception.py": 62,
     "test_team.py": 56,

@@ -31,7 +31,7 @@ def test_unknown_command_exits_2():
 
 def test_drone_names_are_the_env_values_and_mpc_stays_an_alias():
     from jaxclass.cli.arguments import drone_model
-    from jaxclass.sim.params import DRONE_MODELS
+    from jaxclass.sim.param_groups import DRONE_MODELS
 
     assert [drone_model(d, "first_order") for d in DRONE_MODELS] == list(DRONE_MODELS)
     assert drone_model("mpc", "first_order") == "quadrotor" and drone_model(None, "quadrotor") == "quadrotor"

@@ -103,7 +103,8 @@ def _old_env_state_class():
     """EnvState as it was before the novel-view fusion fields (the same name, as in an old file)."""
     import chex
 
-    from jaxclass.sim.state import ADDED_FIELDS, EnvState
+    from jaxclass.compat import ADDED_FIELDS
+    from jaxclass.sim.state import EnvState
 
     new = set(ADDED_FIELDS["EnvState"])
     fields = [f for f in EnvState.__dataclass_fields__ if f not in new]
@@ -116,7 +117,7 @@ def test_a_checkpoint_from_before_added_state_fields_still_loads(tmp_path):
     template's (reset) values; without `added` it is refused with one line."""
     from jaxclass.ppo import checkpoint
     from jaxclass.sim import EnvParams, reset
-    from jaxclass.sim.state import ADDED_FIELDS
+    from jaxclass.compat import ADDED_FIELDS
 
     _, state = jax.vmap(reset, in_axes=(0, None))(jax.random.split(jax.random.PRNGKey(3), 4), EnvParams(max_targets=3))
     state = state.replace(belief=state.belief + 0.25, time_step=state.time_step + 7)  # not the template's values

@@ -47,6 +47,25 @@ def test_bad_values_name_field_and_range(changes, field, text):
     assert text in str(err.value)
 
 
+def test_each_group_checks_its_own_fields():
+    """A group built on its own refuses a bad value of one of its fields, naming it as users set it
+    (`EnvParams.<field>`); every field of every group is checked by its group or, where its bound is
+    another group's field (p_max, the observation model, the placement cells), by EnvParams."""
+    from jaxclass.sim.param_groups import GROUPS
+
+    bad = {int: 10**12, float: float("nan"), str: 3, bool: "yes"}
+    across = {"p_max", "observation_model"}  # bounded by num_classes / the registry: EnvParams checks them
+    for group, cls in GROUPS.items():
+        for f in dataclasses.fields(cls):
+            value = bad.get(type(getattr(cls(), f.name)), 1.5)  # a nested setting: not its class
+            if f.name in across:
+                continue
+            with pytest.raises(ValueError, match=rf"EnvParams\.{f.name}\b"):
+                cls(**{f.name: value})
+    with pytest.raises(ValueError, match=r"EnvParams\.p_max"):
+        EnvParams(p_max=0.3)
+
+
 def test_replace_revalidates():
     with pytest.raises(ValueError, match="EnvParams.num_classes"):
         EnvParams().replace(num_classes=0)

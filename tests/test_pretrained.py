@@ -1,12 +1,10 @@
 """Shipped policies: files round-trip, mismatches fail loudly, and each still does its job."""
 
-import json
-
 import jax
 import numpy as np
 import pytest
 
-from jaxclass import nets, pretrained
+from jaxclass import files, nets, pretrained
 from jaxclass.policies.by_name import resolve_policies
 from jaxclass.evaluation.rollout import run_episodes, run_team_episodes
 from jaxclass.sim import EnvParams
@@ -39,37 +37,15 @@ def test_save_load_round_trip_in_the_run_folders_format(tmp_path):
     params = jax.tree_util.tree_map(lambda x: np.stack([x, x + 1]), init(jax.random.PRNGKey(0), NUM_FEATURES))
     _deepsets_file(tmp_path, params, EnvParams(num_classes=3))
     from jaxclass.policies import load_shipped
-    from jaxclass.policies.earlier_format import is_policy_file
 
     shipped = load_shipped("x", tmp_path)
     assert shipped.network == "deepsets" and pretrained.card("x", tmp_path)["note"] == "test"
     jax.tree_util.tree_map(np.testing.assert_array_equal, shipped.params, params)
     assert not list(tmp_path.glob(".*tmp"))
-    assert is_policy_file(tmp_path / "x.npz")
+    assert files.has_header(tmp_path / "x.npz")
     same = load_policy(tmp_path / "x.npz")  # one format: the run folder's loader reads a shipped file
     assert same.network == "deepsets" and same.env.num_classes == 3
     jax.tree_util.tree_map(np.testing.assert_array_equal, same.params, params)
-
-
-def test_the_earlier_shipped_format_still_loads_and_is_checked(tmp_path):
-    """One array per tree path (keystr) and the network only in the card, as shipped before."""
-    from jaxclass.policies import load_shipped
-    from jaxclass.policies.earlier_format import is_policy_file, load_earlier_format
-
-    init, _ = nets.make("deepsets")
-    params = jax.tree_util.tree_map(lambda x: x[None], init(jax.random.PRNGKey(0), NUM_FEATURES))
-    flat = {jax.tree_util.keystr(p): np.asarray(x) for p, x in jax.tree_util.tree_flatten_with_path(params)[0]}
-    np.savez_compressed(tmp_path / "x.npz", **flat)
-    (tmp_path / "x.json").write_text(json.dumps({"network": "deepsets", "obs_dim": NUM_FEATURES}))
-    assert not is_policy_file(tmp_path / "x.npz")
-    network, loaded, _ = load_earlier_format("x", tmp_path)
-    assert network == "deepsets" and load_shipped("x", tmp_path).network == "deepsets"
-    jax.tree_util.tree_map(np.testing.assert_array_equal, loaded, params)
-    (tmp_path / "x.json").write_text(json.dumps({"network": "deepsets", "obs_dim": 7}))
-    with pytest.raises(ValueError, match="has shape"):
-        load_shipped("x", tmp_path)
-    with pytest.raises(FileNotFoundError, match="no shipped policy 'nosuch'"):
-        load_shipped("nosuch", tmp_path)
 
 
 def test_load_refuses_parameters_of_another_network(tmp_path):
@@ -115,7 +91,7 @@ def test_shipped_policy_still_classifies(name):
     assert wrong < 5.0
 
 
-def test_a_cards_operating_point_is_set_on_top_of_the_training_environment(monkeypatch):
+def test_a_cards_operating_point_is_set_on_top_of_the_training_environment():
     """`operating_point` (environment fields chosen after training) reaches the environment a shipped
     policy is run with; a field EnvParams lacks, or a value out of range, is an error naming the card."""
     from jaxclass.files import ArtifactError
@@ -132,9 +108,8 @@ def test_a_cards_operating_point_is_set_on_top_of_the_training_environment(monke
     env = EnvParams(fusion_pool="mean")
     for point, match in (({"fusion_info_power": 6.0}, None), ({"no_such_field": 1}, "operating_point must map"),
                          ({"fusion_info_power": -1.0}, "fusion_info_power")):
-        monkeypatch.setattr(pretrained, "card", lambda name, directory=None, p=point: {"operating_point": p})
         if match is None:
-            assert operating_env("x", env) == env.replace(fusion_info_power=6.0)
+            assert operating_env("x", env, {"operating_point": point}) == env.replace(fusion_info_power=6.0)
         else:
             with pytest.raises(ArtifactError, match=match):
-                operating_env("x", env)
+                operating_env("x", env, {"operating_point": point})

@@ -65,6 +65,20 @@ def _params(run: Path):
 
 
 @pytest.mark.slow
+def test_one_devices_share_of_the_batch_is_computed_in_one_place():
+    """`PPOConfig.per_device`: what each of D devices steps and learns from; D shares make the whole."""
+    from jaxclass.ppo import PPOConfig
+    from jaxclass.ppo.trainer import check_shards
+
+    config = PPOConfig(num_envs=48, rollout_steps=16, minibatch_size=96)
+    for d in (1, 2, 3, 4, 6, 8, 12, 16, 24, 48):
+        check_shards(config, d)
+        envs, minibatch, samples = config.per_device(d)
+        assert (envs * d, minibatch * d, samples * d) == (48, 96, 48 * 16) and samples == envs * 16
+    with pytest.raises(ValueError, match="multiple of the number of devices"):
+        check_shards(config, 5)
+
+
 def test_two_local_processes_equal_one_process_with_two_devices_and_resume(tmp_path):
     one = _train(TINY + ["--out", str(tmp_path / "one")], devices=2)
     assert "2 device(s)" in one

@@ -46,7 +46,7 @@ def test_every_test_file_has_a_weight_for_the_schedule():
 # The layers, lowest first (docs/architecture.md): a module may import its own package and any lower
 # layer, never a higher one; lazy imports inside functions count. `__main__` modules are entry points
 # (nothing imports them), and `from jaxclass import __version__` reads a constant.
-LAYERS = [("features", "validate", "settings", "files"), ("mpc",), ("sim",), ("perception", "nets"), ("pretrained",),
+LAYERS = [("features", "validate", "settings", "files", "compat"), ("mpc",), ("sim",), ("perception", "nets"), ("pretrained",),
           ("policies",), ("evaluation", "ppo"), ("train",), ("viz",), ("wrappers",), ("cli",),
           ("evaluate", "render", "demo", "")]
 

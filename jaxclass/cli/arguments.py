@@ -13,7 +13,7 @@ import sys
 from jaxclass.files import WriteError, write_error
 from jaxclass.ppo import Phase
 from jaxclass.sim import observation_model
-from jaxclass.sim.params import DRONE_MODELS
+from jaxclass.sim.param_groups import DRONE_MODELS
 
 DRONE_ALIASES = {"mpc": "quadrotor"}  # old --drone name -> EnvParams.drone_model
 

@@ -10,9 +10,9 @@ import jax.numpy as jnp
 import numpy as np
 
 from jaxclass import files, nets, pretrained
+from jaxclass.compat import read_earlier_format
 from jaxclass.settings import to_dict
 from jaxclass.sim import EnvParams
-from jaxclass.policies.earlier_format import is_policy_file, load_earlier_format
 from jaxclass.policies.sequential import Sequential, mean_action, network_on_target
 
 
@@ -89,10 +89,11 @@ def shipped_network_policy(name: str, what: str = "shipped policy", others: str 
     cannot read from its observation (measured: distillation from the sequential teacher diverged,
     bc loss 0.15 -> 1.5 once the student flew; docs/training.md). Memoryless, it is also the better
     policy (99.2 / 87.4 / 52.0% classified at 5 / 10 / 20 targets against 97.6 / 81.4 / 48.5%)."""
-    pretrained.check_not_retired(name, what)
-    if name not in pretrained.available():
-        raise ValueError(f"{what} must be {others}a shipped policy ({', '.join(pretrained.available())}), got {name!r}")
-    trained = load_shipped(name)
+    try:
+        trained = load_shipped(name, what=what)
+    except FileNotFoundError:
+        raise ValueError(f"{what} must be {others}a shipped policy ({', '.join(pretrained.available())}), "
+                         f"got {name!r}") from None
     _, apply = nets.make(trained.network, trained.network_config)
     return NetworkPolicy(trained.network, trained.network_config, apply,
                          jax.tree_util.tree_map(lambda x: jnp.asarray(x[0]), trained.params))
@@ -122,7 +123,7 @@ def rebuild(meta: dict, where) -> tuple[object, EnvParams | None]:
 def load_policy(path) -> TrainedPolicy:
     """The `TrainedPolicy` of a `save_policy` file, its parameters checked against the network
     built from the recorded config; raises `jaxclass.files.ArtifactError` with one line otherwise."""
-    meta = files.read_meta(path)
+    meta, stored = files.read_stored(path)  # the file read once
     meta = meta if isinstance(meta, dict) else {}
     network, obs_dim = meta.get("network"), meta.get("obs_dim")
     if network not in nets.NETWORKS or isinstance(obs_dim, bool) or not isinstance(obs_dim, int) or obs_dim < 1:
@@ -130,35 +131,41 @@ def load_policy(path) -> TrainedPolicy:
                                   f"(network {network!r}, obs_dim {obs_dim!r})")
     network_config, env = rebuild(meta, path)
     init, _ = nets.make(network, network_config)
-    params, _ = files.load_tree(path, init(jax.random.PRNGKey(0), obs_dim), leading_axis=True)
+    params, _ = files.load_tree(path, init(jax.random.PRNGKey(0), obs_dim), leading_axis=True, stored=stored)
     return TrainedPolicy(network, network_config, jax.tree_util.tree_map(jnp.asarray, params), env)
 
 
-def load_shipped(name: str, directory=None) -> TrainedPolicy:
+def load_shipped(name: str, directory=None, what: str = "shipped policy") -> TrainedPolicy:
     """A shipped policy (`jaxclass.pretrained`, or `directory` laid out like it) as a `TrainedPolicy`:
     network config and environment from its policy file's header (files of the earlier shipped
-    format: `jaxclass.policies.earlier_format`)."""
-    directory = pretrained.HERE if directory is None else directory
-    path = pretrained.policy_path(name, directory)
-    if is_policy_file(path):
-        trained = load_policy(path)
-    else:
-        network, params, meta = load_earlier_format(name, directory)
-        config = meta.get("config", {}) if isinstance(meta.get("config"), dict) else {}
-        network_config, env = rebuild({"network": network, "network_config": config.get("network_config"),
-                                       "env": config.get("env")}, f"shipped policy {name!r}")
-        trained = TrainedPolicy(network, network_config, params, env)
+    format: `jaxclass.compat.read_earlier_format`), run at its card's operating point; errors name `what`."""
+    path, card = pretrained.entry(name, pretrained.HERE if directory is None else directory, what)
+    trained = load_policy(path) if files.has_header(path) else _earlier_format(path, card, f"{what} {name!r}")
     env = None if trained.env is None else trained.env.replace(randomize_beliefs=False)
-    return TrainedPolicy(trained.network, trained.network_config, trained.params, operating_env(name, env, directory))
+    return TrainedPolicy(trained.network, trained.network_config, trained.params, operating_env(name, env, card))
 
 
-def operating_env(name: str, env: EnvParams | None, directory=None) -> EnvParams | None:
+def _earlier_format(path, card: dict, where: str) -> TrainedPolicy:
+    """A shipped file of the earlier format (`jaxclass.compat.read_earlier_format`): the network, its
+    config and the training environment from its card."""
+    network = card.get("network")
+    if network not in nets.NETWORKS:
+        raise files.ArtifactError(f"{where}: its card names no known network ({network!r})")
+    config = card.get("config") if isinstance(card.get("config"), dict) else {}
+    network_config, env = rebuild({"network": network, "network_config": config.get("network_config"),
+                                   "env": config.get("env")}, where)
+    init, _ = nets.make(network, network_config)
+    template = init(jax.random.PRNGKey(0), card.get("obs_dim", EnvParams().obs_dim))
+    return TrainedPolicy(network, network_config, read_earlier_format(path, template, network), env)
+
+
+def operating_env(name: str, env: EnvParams | None, card: dict) -> EnvParams | None:
     """The environment shipped policy `name` is run with: the one it trained on, with its card's
     `operating_point` (environment fields chosen on held-out episodes after training, e.g. the
     mean pool's `fusion_info_power`, docs/perception.md) set on top; `--env` still overrides it.
     A field the environment does not have, or a value out of its range, is an ArtifactError
     naming the card."""
-    point = pretrained.card(name, pretrained.HERE if directory is None else directory).get("operating_point")
+    point = card.get("operating_point")
     if not point or env is None:
         return env
     if not isinstance(point, dict) or set(point) - set(EnvParams.FLAT_GROUP):

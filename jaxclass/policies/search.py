@@ -188,10 +188,6 @@ class Search:
         return carry[2]
 
 
-TEACHER_PERTURB_SHAPE = "white"
-"""The DAgger teacher's `perturb_shape` where its settings name none: the default of every recorded run's
-teacher_settings (which name only the fields they changed), kept when `Search`'s own became "hold"."""
-
 SET_NETWORKS = ("attention", "deepsets")
 """Networks a search can take as its prior: a set network with no memory, one agent."""
 

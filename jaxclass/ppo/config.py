@@ -90,6 +90,11 @@ class PPOConfig:
         """Minibatches per epoch; the remainder of a shuffled batch is left out that epoch."""
         return self.steps_per_update // self.minibatch_size
 
+    def per_device(self, num_shards: int) -> tuple[int, int, int]:
+        """(environments, minibatch samples, samples per update) of one device's share of the batch
+        split over `num_shards` devices (`jaxclass.ppo.trainer.check_shards`: they divide evenly)."""
+        return self.num_envs // num_shards, self.minibatch_size // num_shards, self.steps_per_update // num_shards
+
     def updates_in(self, phase: Phase) -> int:
         """Updates that `phase` takes: its steps rounded up to whole updates."""
         return max(1, math.ceil(phase.steps / self.steps_per_update))

@@ -157,7 +157,7 @@ def make_distiller(config: PPOConfig, distill: DistillConfig, env_params, reset:
     `teacher_weight(carry) -> weight`: a label's raw weight from the teacher's carry after it labelled
     (per episode; `Search.gain`), used where `distill.label_weight` is not "uniform"."""
     _check_arguments(config, distill, num_shards, teacher_weight)
-    n, t_len = config.num_envs // num_shards, config.rollout_steps
+    n, t_len = config.per_device(num_shards)[0], config.rollout_steps
     optimizer = make_distill_optimizer(config, distill)
     v_apply = batch_apply(apply)
     vmapped = lambda init, act: (jax.vmap(init, in_axes=(0, 0, None)), jax.vmap(act, in_axes=(0, 0, 0, None, 0)))

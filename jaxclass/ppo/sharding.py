@@ -10,6 +10,9 @@ optimiser state, keys, counters) stays replicated. Random draws that must differ
 replicated key (`local_key`). With one device none of this is used: the stage is the plain
 jitted function.
 
+A stage's functions are compiled here too (`compile_stage`, `chunked`): mapped over a leading
+training-seeds axis (`over_seeds`), jitted, and on several devices run under `shard_map`.
+
 On the host, `place` turns a host (NumPy) train state into global arrays on the mesh (resume), and
 `to_host` gathers a global train state back (checkpoints: every process calls it, process 0
 writes).
@@ -18,6 +21,7 @@ writes).
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import jax
 import numpy as np
@@ -112,3 +116,58 @@ def to_host(tree):
         return np.asarray(multihost_utils.process_allgather(x, tiled=True))
 
     return jax.tree_util.tree_map(one, tree)
+
+
+def over_seeds(fn, num_seeds: int):
+    """`fn` mapped over a leading seeds axis of every argument and output. One seed: the axis is
+    squeezed and restored around the plain function rather than vmapped (a size-1 vmap measured 20%
+    slower: XLA:CPU keeps the unit batch dimension in every matmul)."""
+    if num_seeds > 1:
+        return jax.vmap(fn)
+    one = lambda tree: jax.tree_util.tree_map(lambda x: x[0], tree)
+    return lambda *args: jax.tree_util.tree_map(lambda x: x[None], fn(*(one(a) for a in args)))
+
+
+def compile_stage(fns: dict, num_seeds: int, num_devices: int, state_cls) -> dict:
+    """Each `(fn, in_specs, out_specs)` of `fns` mapped over the seeds and jitted: as it is on one
+    device, under `shard_map` over the data mesh on several (specs name "state" for the state's
+    own layout); keys and counters are taken as host values (replicated on every process)."""
+    return {name: _host_args(_compiled(fn, i, o, num_seeds, num_devices, state_cls)) for name, (fn, i, o) in fns.items()}
+
+
+def _compiled(fn, in_specs, out_specs, num_seeds: int, num_devices: int, state_cls):
+    fn = over_seeds(fn, num_seeds)
+    if num_devices == 1:
+        return jax.jit(fn)
+    st = state_specs(state_cls)
+    sub = lambda spec: st if spec == "state" else (tuple(sub(x) for x in spec) if isinstance(spec, tuple)
+                                                   and not isinstance(spec, P) else spec)
+    return jax.jit(shard_stage(fn, data_mesh(), sub(in_specs), sub(out_specs)))
+
+
+def chunked(update_chunk, default_length: int, num_seeds: int, num_devices: int, state_cls):
+    """`chunk(state, updates=None)`: `updates` updates (default `default_length`) of
+    `update_chunk(state, length=n)` in one compiled scan, each length compiled once."""
+    @functools.lru_cache(maxsize=None)
+    def of_length(n: int):
+        return _compiled(functools.partial(update_chunk, length=n), ("state",), ("state", P()), num_seeds, num_devices,
+                         state_cls)
+
+    def chunk(state, updates: int | None = None):
+        n = default_length if updates is None else updates
+        if not isinstance(n, int) or n < 1:
+            raise ValueError(f"chunk: updates must be an int >= 1, got {updates!r}")
+        return of_length(n)(state)
+
+    return chunk
+
+
+def _host_args(fn):
+    """Keys and counters passed as host values (replicated on every process)."""
+    def host(a):
+        if jax.process_count() > 1 and isinstance(a, jax.Array) and not isinstance(a, jax.core.Tracer) \
+                and len(a.devices()) == 1:
+            return np.asarray(a)
+        return a
+
+    return lambda *args: fn(*map(host, args))

@@ -69,8 +69,7 @@ def minibatch_epochs(key, params, opt_state, batch, loss_fn: Callable, optimizer
     Data-parallel (`axis_name`, `num_shards` devices): `batch` is this device's share, each
     minibatch takes `minibatch_size / num_shards` of it, and the gradient is averaged over the
     devices before the (identical) optimiser step."""
-    nb, mb = config.num_minibatches, config.minibatch_size // num_shards
-    num_samples = config.steps_per_update // num_shards
+    nb, (_, mb, num_samples) = config.num_minibatches, config.per_device(num_shards)
 
     def epoch(carry, k):
         idx = jax.random.permutation(k, num_samples)[: nb * mb].reshape(nb, mb)
@@ -132,7 +131,7 @@ def make_trainer(config: PPOConfig, env_params, reset: Callable, apply: Callable
             raise ValueError("make_trainer needs step_batch or step")
         step_batch = jax.vmap(step, in_axes=(0, 0, 0, None))
     check_shards(config, num_shards)
-    n, t_len = config.num_envs // num_shards, config.rollout_steps
+    n, t_len = config.per_device(num_shards)[0], config.rollout_steps
     optimizer, lr = make_optimizer(config), learning_rate(config)
     v_apply = batch_apply(apply)
 

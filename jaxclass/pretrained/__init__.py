@@ -6,7 +6,7 @@ seeds, with the network, its config, the observation size and the training envir
 header; `jaxclass.policies.load_shipped` reads them with the run folder's one loader), and
 `<name>.json`, its card: the TrainConfig it was trained with and how (command, steps, wall time,
 machine; docs/results.md). This package is data: names, paths, cards and the zoo built from them;
-it imports nothing above `jaxclass.files`.
+it imports nothing above `jaxclass.files` and `jaxclass.compat` (where the names retired in 0.2.0 are kept).
 
     python -m jaxclass.evaluate --policy attention,deepsets,lstm,single_target,handcrafted
 """
@@ -16,18 +16,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from jaxclass.compat import RETIRED
 from jaxclass.files import ArtifactError, write_text
 
 HERE = Path(__file__).parent
-
-
-# names retired in 0.2.0 (CHANGELOG.md): the zoo is named by role; each answers with its successor
-RETIRED = {"attention_exit": ("attention", "its weights are now 'attention'"),
-           "attention_ft40": ("attention", "'attention' (today's best single-drone weights) was fine-tuned from it"),
-           "deepsets_recipe": ("deepsets", "its weights are now 'deepsets'"),
-           "deepsets_distill": ("deepsets", "'deepsets' is DeepSets at the attention policy's recipe and budget"),
-           "lstm_distill": ("lstm", "its weights are now 'lstm'"),
-           "single_target_recipe": ("single_target", "'single_target' is the fairer one-target row (docs/results.md)")}
 
 
 class RetiredPolicyError(ValueError):
@@ -51,26 +43,31 @@ def available() -> list[str]:
     return sorted(p.stem for p in HERE.glob("*.npz") if (HERE / f"{p.stem}.json").exists())
 
 
+def entry(name: str, directory: Path = HERE, what: str = "shipped policy") -> tuple[Path, dict]:
+    """(policy file, card) of shipped policy `name`, the card read once: RetiredPolicyError for a name
+    retired in 0.2.0, FileNotFoundError naming the available ones, ArtifactError for an unreadable card."""
+    npz, card_path = directory / f"{name}.npz", directory / f"{name}.json"
+    if directory == HERE:
+        check_not_retired(name, what)
+    if not npz.exists() or not card_path.exists():
+        raise FileNotFoundError(f"no {what} {name!r} in {directory}; available: {available()}")
+    try:
+        meta = json.loads(card_path.read_text())
+    except (OSError, json.JSONDecodeError) as err:
+        raise ArtifactError(f"{card_path}: not a readable card: {type(err).__name__}") from None
+    if not isinstance(meta, dict):
+        raise ArtifactError(f"{card_path}: not a JSON object")
+    return npz, meta
+
+
 def policy_path(name: str, directory: Path = HERE) -> Path:
     """The policy file of shipped policy `name` (FileNotFoundError naming the available ones)."""
-    npz, card = directory / f"{name}.npz", directory / f"{name}.json"
-    if directory == HERE:
-        check_not_retired(name)
-    if not npz.exists() or not card.exists():
-        raise FileNotFoundError(f"no shipped policy {name!r} in {directory}; available: {available()}")
-    return npz
+    return entry(name, directory)[0]
 
 
 def card(name: str, directory: Path = HERE) -> dict:
     """The card of shipped policy `name`: how it was trained (`<name>.json`)."""
-    policy_path(name, directory)
-    try:
-        meta = json.loads((directory / f"{name}.json").read_text())
-    except (OSError, json.JSONDecodeError) as err:
-        raise ArtifactError(f"{directory / f'{name}.json'}: not a readable card: {type(err).__name__}") from None
-    if not isinstance(meta, dict):
-        raise ArtifactError(f"{directory / f'{name}.json'}: not a JSON object")
-    return meta
+    return entry(name, directory)[1]
 
 
 def save(name: str, write_policy, meta: dict, directory: Path = HERE) -> None:

@@ -2,8 +2,9 @@
 
 `EnvParams` holds one of each (`params.camera.focal_px`); every field is also read and set by its flat
 name (`params.focal_px`, `EnvParams(focal_px=500)`, `--env focal_px=500`), as before the groups
-(`FLAT_NAMES`). The checks of every field, across groups too, are `EnvParams`'s: each error names the
-field as `EnvParams.<field>`.
+(`FLAT_NAMES`). Each group checks its own fields when it is built, and each error names the field as
+users set it, `EnvParams.<field>`; the checks across groups (a bound set by another group's field,
+the observation model's own) are `EnvParams`'s.
 """
 
 from __future__ import annotations
@@ -11,9 +12,27 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from jaxclass.features import FEATURE_SETS
 from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass.sim.goal_walkers import GoalWalkerParams
 from jaxclass.sim.social_forces import SocialForceParams
+from jaxclass.validate import check_choice, check_float, check_int, check_type
+
+DRONE_MODELS = ("first_order", "quadrotor")
+DYNAMICS = ("constant_velocity", "social_forces", "goal_walkers")
+FUSIONS = ("conflation", "novel_view")  # jaxclass.sim.fusion
+FUSION_POOLS = ("product", "mean", "best")  # jaxclass.sim.fusion.pool
+OWNER = "EnvParams"  # the class every group's error names: the field as users set it
+
+
+def _positive(group, *names) -> None:
+    for name in names:
+        check_float(group, name, 0.0, math.inf, open_lo=True, owner=OWNER)
+
+
+def _non_negative(group, *names) -> None:
+    for name in names:
+        check_float(group, name, 0.0, math.inf, owner=OWNER)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -28,6 +47,16 @@ class EpisodeParams:
     b_max: float = 0.95  # classification threshold on max(belief) (paper §V-B)
     randomize_beliefs: bool = False  # random initial beliefs below b_max (for training)
 
+    def __post_init__(self) -> None:
+        check_int(self, "max_targets", 1, 1000, owner=OWNER)
+        check_int(self, "min_targets", 1, self.max_targets, hi_name="max_targets", owner=OWNER)
+        check_int(self, "num_classes", 2, 10_000, owner=OWNER)
+        check_int(self, "max_steps", 1, 10**9, owner=OWNER)
+        _positive(self, "dt")
+        check_float(self, "b_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True, lo_text="1/num_classes",
+                    owner=OWNER)
+        check_type(self, "randomize_beliefs", bool, "a bool", owner=OWNER)
+
 
 @dataclasses.dataclass(frozen=True)
 class RewardParams:
@@ -38,6 +67,9 @@ class RewardParams:
     w_H: float = 1.0  # per unit of normalised-entropy decrease
     w_t: float = 0.3  # time penalty per step
     w_a: float = 0.01  # per m + rad of commanded displacement
+
+    def __post_init__(self) -> None:
+        _non_negative(self, "w_J", "w_l", "w_H", "w_t", "w_a")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -58,6 +90,16 @@ class WorldParams:
     social: SocialForceParams = SocialForceParams()
     walkers: GoalWalkerParams = GoalWalkerParams()
 
+    def __post_init__(self) -> None:
+        _positive(self, "arena_size", "target_radius", "target_height", "target_speed_max", "goal_radius")
+        _non_negative(self, "target_speed_mean", "target_speed_std")
+        check_float(self, "static_fraction", 0.0, 1.0, owner=OWNER)
+        check_int(self, "physics_substeps", 1, 64, owner=OWNER)
+        check_int(self, "separation_iters", 0, 64, owner=OWNER)
+        check_choice(self, "dynamics", DYNAMICS, owner=OWNER)
+        check_type(self, "social", SocialForceParams, "a SocialForceParams", owner=OWNER)
+        check_type(self, "walkers", GoalWalkerParams, "a GoalWalkerParams", owner=OWNER)
+
 
 @dataclasses.dataclass(frozen=True)
 class DroneParams:
@@ -71,6 +113,13 @@ class DroneParams:
     quad: QuadrotorParams = QuadrotorParams()  # quadrotor model (drone_model="quadrotor")
     mpc: MPCParams = MPCParams()  # its MPC; dt / quad.tau_l control steps per policy step
 
+    def __post_init__(self) -> None:
+        _positive(self, "v_max", "yaw_rate_max", "drone_altitude")
+        check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True, owner=OWNER)
+        check_choice(self, "drone_model", DRONE_MODELS, owner=OWNER)
+        if not isinstance(self.quad, QuadrotorParams) or not isinstance(self.mpc, MPCParams):
+            raise ValueError("EnvParams.quad and EnvParams.mpc must be QuadrotorParams and MPCParams")
+
 
 @dataclasses.dataclass(frozen=True)
 class CameraParams:
@@ -80,6 +129,11 @@ class CameraParams:
     image_width: int = 640  # px
     image_height: int = 480  # px
     near_m: float = 0.1  # m, points closer to the image plane are not projected
+
+    def __post_init__(self) -> None:
+        _positive(self, "focal_px", "near_m")
+        check_int(self, "image_width", 1, 100_000, owner=OWNER)
+        check_int(self, "image_height", 1, 100_000, owner=OWNER)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -97,6 +151,13 @@ class ClassifierParams:
     # "synthetic": the trapezoid model above; "cnn": a CNN reads each target's digit from the
     # camera's rendered crop (jaxclass.perception, docs/perception.md; classes = digits 0..C-1)
     observation_model: str = "synthetic"
+
+    def __post_init__(self) -> None:  # p_max's bound and the observation model: EnvParams (across groups)
+        _positive(self, "area_ref_px")
+        _non_negative(self, "min_area_px", "skew_gain")
+        check_float(self, "outside_penalty", 0.0, 1.0, owner=OWNER)
+        check_float(self, "error_rate", 0.0, 1.0, owner=OWNER)
+        check_type(self, "pose_library", str, "a path string ('' for the synthetic model)", owner=OWNER)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -117,6 +178,16 @@ class PerceptionParams:
     cnn_reading: str = "top"
     cnn_temperature: float = 1.0
 
+    def __post_init__(self) -> None:
+        check_int(self, "crop_px", 4, 128, owner=OWNER)
+        check_int(self, "cnn_max_reads", 1, 1000, owner=OWNER)
+        check_float(self, "cnn_temperature", 0.0, 1000.0, open_lo=True, owner=OWNER)
+        check_float(self, "camera_blur_px", 0.0, 100.0, owner=OWNER)
+        check_float(self, "sensor_noise", 0.0, 100.0, owner=OWNER)
+        check_type(self, "cnn_weights", str, "a path string ('' for the shipped weights)", owner=OWNER)
+        check_type(self, "cnn_calibrated", bool, "a bool", owner=OWNER)
+        check_choice(self, "cnn_reading", ("top", "softmax"), owner=OWNER)
+
 
 @dataclasses.dataclass(frozen=True)
 class BeliefParams:
@@ -136,6 +207,14 @@ class BeliefParams:
     # belief may classify it; 1 = the paper's rule (its first reading may)
     min_views: float = 1.0
 
+    def __post_init__(self) -> None:
+        check_choice(self, "fusion", FUSIONS, owner=OWNER)
+        check_choice(self, "fusion_pool", FUSION_POOLS, owner=OWNER)
+        check_float(self, "min_views", 0.0, 100.0, owner=OWNER)
+        check_float(self, "fusion_info_power", 0.0, 100.0, owner=OWNER)
+        check_float(self, "fusion_angle", 0.0, 2 * math.pi, open_lo=True, owner=OWNER)
+        check_float(self, "fusion_log_distance", 0.0, 100.0, open_lo=True, owner=OWNER)
+
 
 @dataclasses.dataclass(frozen=True)
 class TeamParams:
@@ -143,6 +222,10 @@ class TeamParams:
 
     num_drones: int = 1  # drones sharing one team belief per target; 1 = the paper's single drone
     drone_separation: float = 2.0  # m, least horizontal distance kept between two drones
+
+    def __post_init__(self) -> None:
+        check_int(self, "num_drones", 1, 64, owner=OWNER)
+        check_float(self, "drone_separation", 0.0, 100.0, owner=OWNER)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -154,6 +237,10 @@ class ObservationParams:
     # which columns a target's row has (jaxclass.features): "paper" (the paper's 9, body frame) or
     # "arena" (those and 6 more: the target's and the drone's place in the arena, the drone's yaw)
     features: str = "paper"
+
+    def __post_init__(self) -> None:
+        _positive(self, "obs_pos_scale", "obs_vel_scale")
+        check_choice(self, "features", tuple(FEATURE_SETS), owner=OWNER)
 
 
 # group name -> its class, in the order EnvParams holds them

@@ -8,25 +8,16 @@ the paper leaves open, explained in `docs/observation_model.md` and `docs/api.md
 from __future__ import annotations
 
 import dataclasses
-import math
 
 import jax
 
-from jaxclass.mpc.params import MPCParams, QuadrotorParams
 from jaxclass import settings
 from jaxclass.features import FEATURE_SETS
-from jaxclass.validate import check_choice, check_float, check_int
+from jaxclass.validate import check_float
 from jaxclass.sim import observation_model
-from jaxclass.sim.goal_walkers import GoalWalkerParams
 from jaxclass.sim.param_groups import (FLAT_NAMES, GROUPS, BeliefParams, CameraParams, ClassifierParams, DroneParams,
                                        EpisodeParams, ObservationParams, PerceptionParams, RewardParams, TeamParams,
                                        WorldParams)
-from jaxclass.sim.social_forces import SocialForceParams
-
-DRONE_MODELS = ("first_order", "quadrotor")
-DYNAMICS = ("constant_velocity", "social_forces", "goal_walkers")
-FUSIONS = ("conflation", "novel_view")  # jaxclass.sim.fusion
-FUSION_POOLS = ("product", "mean", "best")  # jaxclass.sim.fusion.pool
 
 
 # the flat fields in the order files record them (to_dict): the order of the fields before the groups
@@ -92,84 +83,14 @@ class EnvParams:
         return getattr(object.__getattribute__(self, group), name)
 
     def __post_init__(self) -> None:
-        check_int(self, "max_targets", 1, 1000)
-        check_int(self, "min_targets", 1, self.max_targets, hi_name="max_targets")
-        check_int(self, "num_classes", 2, 10_000)
-        check_int(self, "max_steps", 1, 10**9)
-        check_int(self, "physics_substeps", 1, 64)
-        check_int(self, "separation_iters", 0, 64)
-        check_int(self, "num_drones", 1, 64)
-        check_int(self, "image_width", 1, 100_000)
-        check_int(self, "image_height", 1, 100_000)
-        for name in (
-            "dt",
-            "arena_size",
-            "target_radius",
-            "target_height",
-            "v_max",
-            "yaw_rate_max",
-            "drone_altitude",
-            "focal_px",
-            "near_m",
-            "area_ref_px",
-            "target_speed_max",
-            "goal_radius",
-            "obs_pos_scale",
-            "obs_vel_scale",
-        ):
-            check_float(self, name, 0.0, math.inf, open_lo=True)
-        for name in ("w_J", "w_l", "w_H", "w_t", "w_a", "target_speed_mean", "target_speed_std",
-                     "min_area_px", "skew_gain"):
-            check_float(self, name, 0.0, math.inf)
-        check_float(self, "b_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True,
-                     lo_text="1/num_classes")
+        """The checks across groups (each group checks its own fields, `jaxclass.sim.param_groups`)."""
         check_float(self, "p_max", 1.0 / self.num_classes, 1.0, open_lo=True, open_hi=True,
-                     lo_text="1/num_classes")
-        check_float(self, "static_fraction", 0.0, 1.0)
-        check_float(self, "error_rate", 0.0, 1.0)
-        check_float(self, "outside_penalty", 0.0, 1.0)
-        check_float(self, "camera_pitch", 0.0, math.pi / 2, open_hi=True)
+                    lo_text="1/num_classes")
         # a registered plug-in (jaxclass.sim.observation_model): "synthetic", "cnn" (jaxclass.perception), ...
         observation_model.get(self.observation_model).check_params(self)
-        check_int(self, "crop_px", 4, 128)
-        check_int(self, "cnn_max_reads", 1, 1000)
-        check_float(self, "cnn_temperature", 0.0, 1000.0, open_lo=True)
-        check_float(self, "camera_blur_px", 0.0, 100.0)
-        check_float(self, "sensor_noise", 0.0, 100.0)
-        self._check_kinds()
-
-    def _check_kinds(self) -> None:
-        """Strings, choices, nested settings, flags, and the checks across fields."""
-        if not isinstance(self.cnn_weights, str):
-            raise ValueError(f"EnvParams.cnn_weights must be a path string ('' for the shipped weights), "
-                             f"got {self.cnn_weights!r}")
-        if not isinstance(self.pose_library, str):
-            raise ValueError(f"EnvParams.pose_library must be a path string ('' for the synthetic model), "
-                             f"got {self.pose_library!r}")
-        check_choice(self, "fusion", FUSIONS)
-        check_choice(self, "features", tuple(FEATURE_SETS))
-        check_choice(self, "fusion_pool", FUSION_POOLS)
-        check_float(self, "min_views", 0.0, 100.0)
-        check_float(self, "fusion_info_power", 0.0, 100.0)
-        check_float(self, "drone_separation", 0.0, 100.0)
-        check_choice(self, "cnn_reading", ("top", "softmax"))
-        check_float(self, "fusion_angle", 0.0, 2 * math.pi, open_lo=True)
-        check_float(self, "fusion_log_distance", 0.0, 100.0, open_lo=True)
-        check_choice(self, "dynamics", DYNAMICS)
-        if not isinstance(self.social, SocialForceParams):
-            raise ValueError("EnvParams.social must be a SocialForceParams")
-        if not isinstance(self.walkers, GoalWalkerParams):
-            raise ValueError("EnvParams.walkers must be a GoalWalkerParams")
-        check_choice(self, "drone_model", DRONE_MODELS)
-        if not isinstance(self.quad, QuadrotorParams) or not isinstance(self.mpc, MPCParams):
-            raise ValueError("EnvParams.quad and EnvParams.mpc must be QuadrotorParams and MPCParams")
         ratio = self.dt / self.quad.tau_l
         if self.drone_model == "quadrotor" and abs(ratio - round(ratio)) > 1e-6:
             raise ValueError(f"EnvParams.dt ({self.dt} s) must be a whole multiple of quad.tau_l ({self.quad.tau_l} s)")
-        if not isinstance(self.cnn_calibrated, bool):
-            raise ValueError(f"EnvParams.cnn_calibrated must be a bool, got {self.cnn_calibrated!r}")
-        if not isinstance(self.randomize_beliefs, bool):
-            raise ValueError(f"EnvParams.randomize_beliefs must be a bool, got {self.randomize_beliefs!r}")
         cells = self.placement_cells_per_side**2
         if self.max_targets > cells:
             raise ValueError(

@@ -10,11 +10,6 @@ from __future__ import annotations
 import chex
 
 
-# fields added to EnvState since older training checkpoints were written (`jaxclass.files.load_tree`'s
-# `added`): such a checkpoint still resumes, with these at their reset values
-ADDED_FIELDS = {"EnvState": ("last_view", "view_seen", "evidence", "evidence_weight", "views")}
-
-
 @chex.dataclass
 class EnvState:
     drone_pos: chex.Array  # (2,) m, world frame, at the fixed altitude EnvParams.drone_altitude

@@ -27,7 +27,8 @@ The package, one concern per module:
 The command line is `jaxclass.cli.train` (`python -m jaxclass.train` runs it).
 """
 
-from jaxclass.train.compiled import build, build_distill, build_stage, env_params_for, over_seeds
+from jaxclass.ppo.sharding import over_seeds
+from jaxclass.train.compiled import build, build_distill, build_stage
 from jaxclass.train.loop import CHECKPOINT, POLICY, NonFiniteLoss, run
 from jaxclass.train.report import closing, closing_episodes, plot_learning_curve, summarise
 from jaxclass.train.stages import DISTILL_KEY_TAG, Stage, distill_phase, seed_keys, stage_keys, stages_of
@@ -37,5 +38,5 @@ from jaxclass.train.config import PRESETS, NetworkSettings, RunSettings, TrainCo
 __all__ = ["CHECKPOINT", "DISTILL_KEY_TAG", "POLICY", "PRESETS", "NetworkSettings", "NonFiniteLoss", "RunSettings",
            "Stage", "TrainConfig", "as_train_config",
            "build", "build_distill", "build_stage", "closing", "closing_episodes",
-           "distill_phase", "env_params_for", "over_seeds", "plot_learning_curve", "run",
+           "distill_phase", "over_seeds", "plot_learning_curve", "run",
            "seed_keys", "stage_keys", "stages_of", "summarise", "warm_started"]

@@ -16,11 +16,11 @@ import jax
 import jax.numpy as jnp
 
 from jaxclass import files
+from jaxclass.compat import ADDED_FIELDS
 from jaxclass.policies import save_policy
 from jaxclass.ppo import checkpoint
 from jaxclass.ppo.distill import AveragedDistillState, distilled_params
 from jaxclass.ppo.sharding import data_mesh, place, state_specs, to_host
-from jaxclass.sim.state import ADDED_FIELDS
 from jaxclass.train import compiled, report
 from jaxclass.train.run_folder import RunFolderError, holds_run
 from jaxclass.train.stop_signals import StopSignals
@@ -52,10 +52,15 @@ class Progress:
 
 
 class _Rate:
-    """Env steps/s, counted from the end of this call's first chunk (which includes compiling)."""
+    """Env steps/s, counted from the end of this call's first chunk (which includes compiling), and
+    the time left to the run's planned steps (`planned_steps`, counted once)."""
 
-    def __init__(self, num_seeds: int):
-        self.num_seeds, self.t_start, self.steps_at_start = num_seeds, None, 0
+    def __init__(self, num_seeds: int, planned: int):
+        self.num_seeds, self.planned, self.t_start, self.steps_at_start = num_seeds, planned, None, 0
+
+    def eta(self, total_steps: int, steps_per_s: float) -> float:
+        """Seconds left at `steps_per_s` (all seeds together)."""
+        return (self.planned - total_steps) * self.num_seeds / max(steps_per_s, 1e-9)
 
     def after_chunk(self, steps_in_chunk: int, chunk_s: float, total_steps: int) -> float:
         if self.t_start is None:
@@ -98,11 +103,11 @@ def _run(config, out: Path, resume: bool, log, on_chunk, stop_after, main_proces
         prog = Progress()
         if main_process:
             (out / METRICS).unlink(missing_ok=True)
-    _log_start(config, out, plan, log)
+    rate = _Rate(config.run.num_seeds, planned_steps(config, plan))
+    _log_start(config, out, plan, rate.planned, log)
     save = functools.partial(_save, out, main_process)
     critical = signals.critical
     stop_at = None if stop_after is None else prog.total_updates + stop_after
-    rate = _Rate(config.run.num_seeds)
     try:
         while prog.pos < len(plan):
             prog.state, prog.state_pos = _enter_stage(config, plan, prog), prog.pos
@@ -152,8 +157,7 @@ def planned_steps(config, plan) -> int:
     return sum(config.ppo.updates_in(s.phase) * config.ppo.steps_per_update for s in plan)
 
 
-def _log_start(config, out: Path, plan, log) -> None:
-    total = planned_steps(config, plan)
+def _log_start(config, out: Path, plan, total: int, log) -> None:
     procs = f", {jax.process_count()} processes" if jax.process_count() > 1 else ""
     log(f"jaxclass.train: {config.network.name} policy, {config.run.num_seeds} seed(s), {total:,} env steps "
         f"in {len(config.ppo.phases)} phase(s)"
@@ -199,7 +203,6 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
     for its end); `prog.state` is the latest state throughout. Returns whether `stop_at` stopped it."""
     _, _, chunk = compiled.build_stage(config, stage)
     n_updates = config.ppo.updates_in(stage.phase)
-    total_planned = planned_steps(config, stages_of(config))
     while prog.update_in_stage < n_updates:
         t0 = time.perf_counter()
         new_ts, metrics = chunk(prog.state, _chunk_length(config, n_updates - prog.update_in_stage,
@@ -222,7 +225,7 @@ def _train_stage(config, stage, prog: Progress, out: Path, main_process: bool, l
             prog.update_in_stage += take
             save(prog.state, stage, prog)
         steps_per_s = rate.after_chunk(take * config.ppo.steps_per_update, dt, prog.total_steps)
-        eta = (total_planned - prog.total_steps) * config.run.num_seeds / max(steps_per_s, 1e-9)
+        eta = rate.eta(prog.total_steps, steps_per_s)
         prog.episodes = report.latest_episodes(rows[:take], prog.episodes)
         log(report.progress_line(stage, len(config.ppo.phases), {**rows[take - 1], **prog.episodes}, prog.total_updates,
                                  prog.total_steps, steps_per_s, eta), flush=True)

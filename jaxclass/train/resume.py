@@ -12,7 +12,7 @@ from pathlib import Path
 
 import jax
 
-from jaxclass import pretrained
+from jaxclass import compat
 from jaxclass.ppo import checkpoint
 from jaxclass.train.loop import CHECKPOINT
 from jaxclass.train.config import TrainConfig
@@ -22,24 +22,24 @@ def saved_run_config(data) -> TrainConfig:
     """The TrainConfig of a run folder's config.json. One written before `PPOConfig.last_chunk` existed
     (2026-12-23) was trained with whole last chunks, so it continues with "whole" (docs/training.md)."""
     config = TrainConfig.from_dict(data)
-    if isinstance(data, dict) and "last_chunk" not in data and "last_chunk" not in (data.get("ppo") or {}):
-        config = config.replace(ppo=dataclasses.replace(config.ppo, last_chunk="whole"))
+    if compat.recorded_last_chunk(data):
+        config = config.replace(ppo=dataclasses.replace(config.ppo, last_chunk=compat.recorded_last_chunk(data)))
     return _renamed_shipped(config)
 
 
 def _renamed_shipped(config: TrainConfig) -> TrainConfig:
-    """A recorded run that names a shipped policy retired in 0.2.0 (`pretrained.RETIRED`) as its `init_from`
+    """A recorded run that names a shipped policy retired in 0.2.0 (`jaxclass.compat.RETIRED`) as its `init_from`
     or teacher still resumes: the name is read as its successor, and one line says so (a resumed run needs
     `init_from` only for its shapes; a distillation stage still to run would learn from the successor)."""
     init_from = getattr(config.network.config, "init_from", "")
-    if init_from in pretrained.RETIRED:
-        new = pretrained.RETIRED[init_from][0]
+    new = compat.successor(init_from)
+    if new:
         print(f"note: network_config.init_from {init_from!r} was retired in 0.2.0, read as {new!r} (the same "
               "network; a resumed run takes only its shapes)", file=sys.stderr)
         config = config.replace(network=dataclasses.replace(
             config.network, config=dataclasses.replace(config.network.config, init_from=new)))
-    if config.distill.teacher in pretrained.RETIRED:
-        new = pretrained.RETIRED[config.distill.teacher][0]
+    new = compat.successor(config.distill.teacher)
+    if new:
         print(f"note: the teacher {config.distill.teacher!r} was retired in 0.2.0, read as {new!r}",
               file=sys.stderr)
         config = config.replace(distill=dataclasses.replace(config.distill, teacher=new))

@@ -3,8 +3,8 @@
 
 Each stage starts its learners and episodes from its own keys, `fold_in(PRNGKey(seed), tag)`
 split over the seeds. The tags are those every recorded run used, so the shipped policies'
-commands reproduce exactly: PPO phase i has tag i, distillation `DISTILL_KEY_TAG` = 999 (the
-earlier code's checkpoint index -1 offset by 1000, a value no phase list reaches). A checkpoint
+commands reproduce exactly: PPO phase i has tag i, distillation `jaxclass.compat.DISTILL_KEY_TAG`
+(999). A checkpoint
 records its stage as `Stage.checkpoint_index` (-1 for distillation, the phase index otherwise),
 as it always has.
 """
@@ -15,10 +15,10 @@ import dataclasses
 
 import jax
 
+from jaxclass.compat import DISTILL_KEY_TAG
 from jaxclass.ppo.config import Phase
 
 DISTILL, PPO = "distill", "ppo"
-DISTILL_KEY_TAG = 999
 
 
 @dataclasses.dataclass(frozen=True)

@@ -1,14 +1,19 @@
 """The policy a network is distilled from (`DistillConfig.teacher`, `--teacher`), built where training
 needs it: the search (around the shipped attention policy) lives above the networks it plans with,
-so the learner, not the policy layer, puts the two together."""
+so the learner, not the policy layer, puts the two together. Built once per run: the command line's
+check and the distillation stage share one (cached by name and settings)."""
 
 from __future__ import annotations
 
+import functools
+
 from jaxclass.policies.handcrafted import handcrafted
 from jaxclass.policies.networks import shipped_network_policy
-from jaxclass.policies.search import TEACHER_PERTURB_SHAPE, around_shipped, with_settings
+from jaxclass.compat import TEACHER_PERTURB_SHAPE
+from jaxclass.policies.search import around_shipped, with_settings
 
 
+@functools.lru_cache(maxsize=4)
 def teacher_policy(name: str, search_settings: tuple = ()):
     """"handcrafted", "search" (around the shipped attention policy's first seed, with `search_settings`:
     FIELD=VALUE texts, `DistillConfig.teacher_settings`), or a shipped policy (`jaxclass.pretrained`; its

@@ -1,16 +1,18 @@
 """Warm starts: a network that starts as a trained attention or attention-team policy
 (`network_config.init_from`, a shipped name or a run folder, and `init_seed`, which of its
-training seeds)."""
+training seeds). The source is read once per run: every stage's builder asks for it, and the
+read is cached by the settings and the policy file's modification time."""
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import jax
 import jax.numpy as jnp
 
 from jaxclass import files, nets
-from jaxclass.policies import load_policy
+from jaxclass.policies import load_policy, load_shipped
 
 
 def check_init_from(network_config) -> None:
@@ -33,8 +35,12 @@ def check_init_from(network_config) -> None:
 
 def _source(network_config) -> tuple[dict, str, str, tuple]:
     """(parameters of the chosen seed, network, how to name it, the groups copied) of `init_from`."""
-    from jaxclass.policies.networks import load_shipped
+    path = Path(network_config.init_from) / files.POLICY_FILE
+    return _read_source(network_config, path.stat().st_mtime_ns if path.is_file() else None)
 
+
+@functools.lru_cache(maxsize=4)
+def _read_source(network_config, stamp) -> tuple[dict, str, str, tuple]:
     name = network_config.init_from
     if Path(name).is_dir():  # a run folder of python -m jaxclass.train: its final policy
         trained, what = load_policy(Path(name) / files.POLICY_FILE), f"run folder {name}"

@@ -11,6 +11,7 @@ import numpy as np
 from jaxclass import files
 from jaxclass.sim import EnvParams
 
+
 class MergeError(ValueError):
     """Results that are not of the same episodes, or name a method twice (`--merge` answers with it, exit 2)."""
 
@@ -74,6 +75,7 @@ def results_tables(results: dict) -> list[str]:
 
 
 def write_outputs(results: dict, out: Path) -> None:
+    """results.json, results.md and the figures (each written atomically)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -82,12 +84,31 @@ def write_outputs(results: dict, out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
     files.write_text(out / "results.json", json.dumps(results, indent=1))
     files.write_text(out / "results.md", "\n".join(results_tables(results)))
+    _figures_over_targets(plt, results, out)
+    _figures_over_time(plt, results, out)
+
+
+def _panels(plt, results: dict):
+    """(figure, axes): one panel per dynamics, side by side."""
+    return plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4),
+                        squeeze=False, constrained_layout=True)
+
+
+def _save(plt, fig, axes, path: Path) -> None:
+    axes[0][0].legend()
+    try:
+        files.atomic_save(path, lambda tmp: fig.savefig(tmp, dpi=100))
+    finally:
+        plt.close(fig)
+
+
+def _figures_over_targets(plt, results: dict, out: Path) -> None:
+    """% classified (and classified right) at the time limit against the number of targets."""
     for key, label in (("pct_classified_at_t", "classified"), ("pct_correct_at_t", "classified right")):
         if not all(key in c for by_dyn in results["methods"].values() for cells in by_dyn.values()
                    for c in cells.values()):
             continue  # a merged result from before the right-label metric
-        fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4),
-                                 squeeze=False, constrained_layout=True)
+        fig, axes = _panels(plt, results)
         for ax, dyn in zip(axes[0], results["dynamics"]):
             for name, by_dyn in results["methods"].items():
                 y = [by_dyn[dyn][str(n)][key] for n in results["targets"]]
@@ -99,11 +120,11 @@ def write_outputs(results: dict, out: Path) -> None:
             ax.set_ylabel(f"% {label} at {results['time_s']:g} s")
             ax.set_ylim(0, 100)
             ax.grid(alpha=0.3)
-        axes[0][0].legend()
-        try:
-            files.atomic_save(out / f"{key.replace('_at_t', '')}_vs_targets.png", lambda tmp: fig.savefig(tmp, dpi=100))
-        finally:
-            plt.close(fig)
+        _save(plt, fig, axes, out / f"{key.replace('_at_t', '')}_vs_targets.png")
+
+
+def _figures_over_time(plt, results: dict, out: Path) -> None:
+    """Curves over the episode at 30 targets (or the largest count evaluated)."""
     n30 = 30 if 30 in results["targets"] else max(results["targets"])
     for key, label, fname in (("observed_over_time", "unclassified targets observed simultaneously",
                                "simultaneous_observations"),
@@ -111,8 +132,7 @@ def write_outputs(results: dict, out: Path) -> None:
                               ("correct_over_time", "targets classified right", "right_label_speed")):
         if not all(key in by_dyn[dyn][str(n30)] for by_dyn in results["methods"].values() for dyn in results["dynamics"]):
             continue
-        fig, axes = plt.subplots(1, len(results["dynamics"]), figsize=(5.5 * len(results["dynamics"]), 4),
-                                 squeeze=False, constrained_layout=True)
+        fig, axes = _panels(plt, results)
         for ax, dyn in zip(axes[0], results["dynamics"]):
             for name, by_dyn in results["methods"].items():
                 y = np.asarray(by_dyn[dyn][str(n30)][key])
@@ -121,8 +141,4 @@ def write_outputs(results: dict, out: Path) -> None:
             ax.set_xlabel("time (s)")
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
-        axes[0][0].legend()
-        try:
-            files.atomic_save(out / f"{fname}_{n30}_targets.png", lambda tmp: fig.savefig(tmp, dpi=100))
-        finally:
-            plt.close(fig)
+        _save(plt, fig, axes, out / f"{fname}_{n30}_targets.png")
