@@ -127,32 +127,31 @@ def build_state():
     return make_state
 
 
-# Seconds each file's default-run tests take (setup + call summed from `--durations`, a 2-worker run
-# of the suite on the Intel Xeon 2.0 GHz, persistent cache as below). pytest-xdist hands out whole files (`--dist loadfile`)
+# Seconds each file's default-run tests take (setup + call summed from `--durations`, a 2-worker run of
+# the suite on a 2-core AMD EPYC, 2026-12-25, persistent cache as below). pytest-xdist hands out whole
+# files (`--dist loadfile`)
 # in collection order (`--no-loadscope-reorder` in pyproject.toml: its default reorder, by number of
 # tests per file, put one-test files that take 20-30 s last), so the heaviest go first
 # (longest-processing-time first) and the two workers finish close together. A file not listed
 # counts as FILE_SECONDS_DEFAULT (test_structure asks for every file); an out-of-date figure only costs
 # balance, never correctness.
 FILE_SECONDS = {
-    "test_env.py": 94, "test_distill.py": 85, "test_mpc.py": 75, "test_team_policy.py": 75, "test_nets.py": 73,
-    "test_evaluate.py": 70, "test_label_noise.py": 20, "test_loss_pulls.py": 40, "test_weight_average.py": 42,
-    "test_ensemble_probe.py": 20, "test_compat.py": 20,
-    "test_value_grad.py": 20, "test_launch.py": 3, "test_host_heap.py": 9,
-    "test_last_chunk.py": 30, "test_arena_features.py": 30, "test_attention_mlp.py": 25, "test_perception.py": 62,
-    "test_team.py": 56,
-    "test_batch.py": 48, "test_pretrained.py": 48, "test_attention_batched.py": 47, "test_policies.py": 44,
-    "test_wrappers.py": 41, "test_social_forces.py": 41, "test_numpy_peer.py": 40, "test_ppo.py": 37,
-    "test_collisions.py": 33, "test_gymnax_env.py": 31, "test_sharding.py": 30, "test_files.py": 29,
-    "test_goal_walkers.py": 28, "test_search.py": 28, "test_train_cli.py": 27, "test_calibration.py": 24,
-    "test_render.py": 23, "test_examples.py": 22, "test_fusion.py": 22, "test_multi_agent.py": 20,
-    "test_train_env.py": 20, "test_classifier.py": 19, "test_pose_library.py": 19, "test_conflation.py": 17,
-    "test_reset.py": 15, "test_observation_model.py": 12, "test_occlusion.py": 8, "test_planner.py": 6,
-    "test_commands.py": 5, "test_run_folder.py": 30, "test_zoo.py": 15, "test_export.py": 14, "test_tables.py": 6,
-    "test_readme.py": 1, "test_train_report.py": 1,
-    "test_export_pretrained.py": 3, "test_quadrotor_env.py": 20, "test_params.py": 5,
-    "test_pool_results.py": 2, "test_settings.py": 1, "test_structure.py": 1, "test_top_down.py": 1,
-    "test_train_stages.py": 1, "test_ppo_learns.py": 0,
+    "test_last_chunk.py": 73, "test_mpc.py": 60, "test_distill.py": 50, "test_nets.py": 50, "test_env.py": 48,
+    "test_attention_batched.py": 44, "test_team_policy.py": 44, "test_search.py": 41, "test_weight_average.py": 38,
+    "test_run_folder.py": 37, "test_evaluate.py": 34, "test_perception.py": 34, "test_arena_features.py": 33,
+    "test_policies.py": 31, "test_pretrained.py": 30, "test_wrappers.py": 30, "test_batch.py": 26,
+    "test_numpy_peer.py": 26, "test_ppo.py": 26, "test_social_forces.py": 26, "test_team.py": 25,
+    "test_train_cli.py": 24, "test_attention_mlp.py": 21, "test_collisions.py": 20, "test_value_grad.py": 18,
+    "test_pose_library.py": 17, "test_files.py": 16, "test_gymnax_env.py": 16, "test_sharding.py": 16,
+    "test_goal_walkers.py": 15, "test_compat.py": 14, "test_fusion.py": 12, "test_calibration.py": 11,
+    "test_examples.py": 10, "test_export.py": 10, "test_multi_agent.py": 10, "test_render.py": 10,
+    "test_train_env.py": 10, "test_zoo.py": 8, "test_classifier.py": 7, "test_conflation.py": 7,
+    "test_host_heap.py": 6, "test_observation_model.py": 6, "test_reset.py": 5, "test_ensemble_probe.py": 4,
+    "test_occlusion.py": 3, "test_planner.py": 3, "test_commands.py": 2, "test_structure.py": 2,
+    "test_export_pretrained.py": 1, "test_label_noise.py": 0, "test_launch.py": 0, "test_loss_pulls.py": 0,
+    "test_params.py": 0, "test_pool_results.py": 0, "test_ppo_learns.py": 0, "test_quadrotor_env.py": 0,
+    "test_readme.py": 0, "test_settings.py": 0, "test_tables.py": 0, "test_top_down.py": 0, "test_train_report.py": 0,
+    "test_train_stages.py": 0,
 }
 FILE_SECONDS_DEFAULT = 10
 

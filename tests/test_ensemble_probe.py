@@ -2,6 +2,7 @@
 
 import jax
 import numpy as np
+import pytest
 
 from jaxclass import nets
 from jaxclass.policies.networks import NetworkPolicy
@@ -28,6 +29,7 @@ def test_mean_of_actions_is_the_members_mean():
     np.testing.assert_allclose(np.asarray(MeanOfActions((pols[0],))(key, obs, state, env)), each[0], atol=1e-7)
 
 
+@pytest.mark.slow  # a research probe (experiments/), ~14 s; .ci/run runs the slow tests
 def test_an_ensemble_of_one_flies_its_member():
     env, _, _, pols = _members(1)
     key = jax.random.PRNGKey(3)

@@ -143,6 +143,7 @@ def test_pooling_by_reshape_equals_the_cnns_pooling():
     np.testing.assert_array_equal(np.asarray(cnn.pool_by_reshape(x)), np.asarray(cnn._pool(x)))
 
 
+@pytest.mark.slow  # ~22 s; .ci/run runs the slow tests and checks the observation again without JAX
 def test_the_numpy_observation_equals_the_simulators():
     """examples/onnx_policy.py's `observe` (numpy only) builds the simulator's observation from what a
     drone knows, on states of episodes with 1-40 targets: paper features under constant velocity, arena

@@ -39,6 +39,7 @@ def test_moments_weights():
     assert label_noise.moments(d, w)["total"] == pytest.approx(label_noise.moments(d[1000:])["total"], rel=1e-9)
 
 
+@pytest.mark.slow  # a research probe (experiments/), ~20 s; .ci/run runs the slow tests
 def test_labels_are_the_plans_first_step():
     """`labels` rebuilds Search.plan (a fresh plan: previous = zeros): same argmax delta, same gain."""
     env = EnvParams(min_targets=3, max_targets=3)

@@ -27,6 +27,7 @@ def small():
     return apply, params, batch
 
 
+@pytest.mark.slow  # a research probe (experiments/), ~20 s; .ci/run runs the slow tests
 def test_mean_pull_is_the_jacobian_product(small):
     """E||J g||^2 by the script's central difference against J g from reverse mode, row by row (each mean component's
     gradient at each state dotted with g), for two random directions g."""
@@ -44,6 +45,7 @@ def test_mean_pull_is_the_jacobian_product(small):
         assert got == pytest.approx(exact, rel=2e-2)
 
 
+@pytest.mark.slow  # a research probe (experiments/), ~18 s; .ci/run runs the slow tests
 def test_terms_add_up_to_the_loss(small):
     """The three terms' gradients sum to the gradient of the round's loss (vf_coef applied once), the value row is
     vf_coef times the value loss's own gradient, and too few states for two minibatches is a clear error."""

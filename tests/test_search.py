@@ -82,6 +82,7 @@ def test_the_plan_scores_at_least_the_prior():
     np.testing.assert_allclose(float(gain), float(s_best - s_prior), rtol=1e-4, atol=1e-5)
 
 
+@pytest.mark.slow  # ~50 s; .ci/run runs the slow tests
 def test_repeated_plans_fly_the_mean_of_independent_plans():
     """`repeats` K: the plan is the mean of K plans made with `split(key, K)`, its gain their mean gain (each plan
     recomputed on its own here); K = 1 is `plan` itself; the first action flies the mean plan's first step."""
@@ -137,6 +138,7 @@ def _first_actions(space, p, states=96):
     return np.asarray(_first_actions_fn(space)(jnp.float32(p), jax.random.split(jax.random.PRNGKey(11), states)))
 
 
+@pytest.mark.slow  # ~30 s; .ci/run runs the slow tests
 def test_raw_space_labels_are_unbiased_past_the_bound_and_box_labels_are_not():
     """Issue 28 (docs/search.md, "Expert iteration around the student"): with a prior past the bound, the "box"
     search's actions (its DAgger labels) are never above the bound and below it whenever a perturbation was chosen:

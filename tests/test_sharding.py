@@ -64,7 +64,6 @@ def _params(run: Path):
     return load_policy(run / "policy.npz").params
 
 
-@pytest.mark.slow
 def test_one_devices_share_of_the_batch_is_computed_in_one_place():
     """`PPOConfig.per_device`: what each of D devices steps and learns from; D shares make the whole."""
     from jaxclass.ppo import PPOConfig
@@ -79,6 +78,7 @@ def test_one_devices_share_of_the_batch_is_computed_in_one_place():
         check_shards(config, 5)
 
 
+@pytest.mark.slow
 def test_two_local_processes_equal_one_process_with_two_devices_and_resume(tmp_path):
     one = _train(TINY + ["--out", str(tmp_path / "one")], devices=2)
     assert "2 device(s)" in one

@@ -29,7 +29,7 @@ def _split(grads):
     return jax.tree_util.tree_leaves(rest), jax.tree_util.tree_leaves(grads["heads"]["value"])
 
 
-@pytest.mark.parametrize("network", ["attention", "deepsets"])
+@pytest.mark.parametrize("network", [pytest.param("attention", marks=pytest.mark.slow), "deepsets"])  # attention: ~25 s
 def test_the_value_term_reaches_only_the_value_head(network):
     """'head': the loss is the same number; every gradient but the value head's equals that of the loss without the
     value term (vf_coef 0), and the value head's equals its gradient under 'all' (where the trunk's differs)."""

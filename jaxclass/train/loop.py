@@ -94,15 +94,15 @@ def run(config: TrainConfig, out: Path, resume: bool = False, log=print, on_chun
 
 def _run(config, out: Path, resume: bool, log, on_chunk, stop_after, main_process: bool, signals) -> dict:
     plan = stages_of(config)
-    if main_process:
-        out.mkdir(parents=True, exist_ok=True)
-        files.write_text(out / "config.json", json.dumps(config.to_dict(), indent=2))
-    if resume:
+    if resume:  # the checkpoint read (and checked) before anything in the folder is written
         prog = _resumed(config, out, plan, main_process, log)
     else:
         prog = Progress()
         if main_process:
+            out.mkdir(parents=True, exist_ok=True)
             (out / METRICS).unlink(missing_ok=True)
+    if main_process:
+        files.write_text(out / "config.json", json.dumps(config.to_dict(), indent=2))
     rate = _Rate(config.run.num_seeds, planned_steps(config, plan))
     _log_start(config, out, plan, rate.planned, log)
     save = functools.partial(_save, out, main_process)
